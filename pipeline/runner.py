@@ -1,0 +1,394 @@
+"""The stage contract and the runner that enforces it.
+
+A :class:`Stage` is a thin object around a pure ``process(rows, ctx)`` that yields, for every input row,
+either an output row (a dict with the row's ``id``) or a :class:`Reject`. The runner does the I/O at the
+edges: it reads the upstream chunk, computes the chunk's fingerprint, skips the chunk when an identical
+one is already on disk, otherwise calls ``process``, checks that every id that came in left as an output
+or a sample reject (in = out + rejected), and writes outputs + rejects + manifest atomically.
+
+Chunk ``k`` of every stage covers the same samples (scene indices ``[k*chunk_size, (k+1)*chunk_size)``),
+so a stage may look up the rows of any earlier stage for the same chunk by id (``reads``).
+
+Modes:
+- by default chunk k depends on its inputs only;
+- ``chained = True``: chunk k also depends on this stage's outputs for chunks < k (dedup against earlier
+  kept samples); fingerprints chain and ``ctx.previous()`` returns those outputs;
+- ``needs_all_inputs = True``: every chunk depends on all input chunks (split: category frequencies
+  over the dataset); :meth:`Stage.prepare` sees all inputs first.
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import json
+import sys
+import time
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, ClassVar
+
+import pyarrow as pa
+
+from pipeline import ids as ids_mod
+from pipeline.config import ConfigError, RunParams, build, to_dict
+from pipeline.registry import Registry
+from pipeline.store import ChunkStore, code_version, fingerprint, write_json
+import schemas
+
+CORE_CODE = ("pipeline", "schemas")
+
+
+class AccountingError(RuntimeError):
+    """A stage lost or invented samples: in != out + rejected. Always a bug in the stage."""
+
+
+class MissingInputError(RuntimeError):
+    """The upstream stage has not produced anything yet."""
+
+
+@dataclass(frozen=True)
+class Reject:
+    """A sample (``item is None``) or an object/part within it (``item = "obj2"``, ``"obj2/part1"``)
+    that a stage could not use, with a reason code and a human-readable detail."""
+
+    id: str
+    reason: str
+    detail: str
+    item: str | None = None
+
+
+@dataclass
+class ChunkContext:
+    stage: str
+    chunk: int
+    run: RunParams
+    lookups: dict[str, dict[str, dict]] = field(default_factory=dict)
+    previous: Callable[[], list[dict]] = lambda: []
+
+    def rng(self, sample_id: str, *extra: object):
+        """The generator for this (run seed, sample, stage[, extra])."""
+        return ids_mod.rng_for(self.run.seed, sample_id, self.stage, *extra)
+
+    def lookup(self, stage: str, sample_id: str) -> dict:
+        try:
+            return self.lookups[stage][sample_id]
+        except KeyError:
+            raise AccountingError(f"{self.stage}: sample {sample_id} missing from {stage} chunk {self.chunk}") from None
+
+
+class Stage:
+    """Base class of a pipeline stage (see module docstring)."""
+
+    name: ClassVar[str]
+    upstream: ClassVar[str | None] = None
+    reads: ClassVar[tuple[str, ...]] = ()
+    chained: ClassVar[bool] = False
+    needs_all_inputs: bool = False  # may be a property that depends on the config
+    config_cls: ClassVar[type]
+    schema: ClassVar[pa.Schema]
+    media_columns: ClassVar[tuple[str, ...]] = ()
+    code: ClassVar[tuple[str, ...]] = ()
+    backends: ClassVar[Registry | None] = None
+
+    def __init__(self, config: Any, run: RunParams):
+        self.config = config
+        self.run = run
+        self._ready = False
+
+    # --- hooks -------------------------------------------------------------------------------------------
+    def setup(self) -> None:
+        """Heavy initialisation (models, catalogs); called once, before the first chunk that is computed."""
+
+    def source_rows(self) -> list[dict]:
+        """For a source stage (no upstream): the rows ``{"id", "index"}`` of the whole run."""
+        raise NotImplementedError
+
+    def prepare(self, read_all: Callable[..., Iterator[pa.Table]]) -> None:
+        """For ``needs_all_inputs`` stages: see all input chunks before processing any.
+
+        ``read_all(columns=None, other=None)`` yields, chunk by chunk, the upstream tables or those of
+        stage ``other`` (one of ``reads``) for the same chunks."""
+
+    def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
+        raise NotImplementedError
+
+    def finalize(self, out_dir: Path) -> None:
+        """After all chunks: write stage-level extras (e.g. the split's category table)."""
+
+    # --- helpers -----------------------------------------------------------------------------------------
+    @property
+    def backend_name(self) -> str | None:
+        return getattr(self.config, "backend", None)
+
+    def identity(self) -> dict[str, Any]:
+        """What besides the inputs decides this stage's output: code, config, seed."""
+        return {
+            "stage": self.name,
+            "code": code_version(CORE_CODE + self.code),
+            "config": to_dict(self.config),
+            "seed": self.run.seed,
+            "chunk_size": self.run.chunk_size,
+        }
+
+    def ensure_setup(self) -> None:
+        if not self._ready:
+            self.setup()
+            self._ready = True
+
+
+@dataclass
+class Selection:
+    """Debug selection: only the first ``limit`` input ids and/or only ``ids``."""
+
+    limit: int | None = None
+    ids: frozenset[str] | None = None
+
+    @property
+    def active(self) -> bool:
+        return self.limit is not None or self.ids is not None
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"limit": self.limit, "ids": sorted(self.ids) if self.ids is not None else None}
+
+
+@dataclass
+class RunSummary:
+    stage: str
+    out_dir: Path
+    n_in: int = 0
+    n_out: int = 0
+    n_rejected: int = 0
+    reasons: collections.Counter = field(default_factory=collections.Counter)
+    item_reasons: collections.Counter = field(default_factory=collections.Counter)
+    chunks: int = 0
+    chunks_skipped: int = 0
+    seconds: float = 0.0
+    computed_in: int = 0
+
+    def line(self) -> str:
+        reasons = ", ".join(f"{n} {r}" for r, n in sorted(self.reasons.items())) or "none"
+        rate = self.computed_in / self.seconds if self.seconds > 0 and self.computed_in else 0.0
+        items = sum(self.item_reasons.values())
+        extra = f"; {items} item rejects" if items else ""
+        return (
+            f"{self.stage}: {self.n_in} in, {self.n_out} out, {self.n_rejected} rejected ({reasons}){extra}; "
+            f"{self.chunks} chunks ({self.chunks_skipped} up to date); {self.seconds:.1f}s"
+            + (f", {rate:.1f} samples/s" if rate else "")
+            + f" -> {self.out_dir}"
+        )
+
+
+def make_stage(stage_cls: type[Stage], params: dict, backend: str | None = None, source: str = "params") -> Stage:
+    """Build a stage from the full params dict, validating its section (and the globals)."""
+    from pipeline.config import run_params
+
+    run = run_params(params, source)
+    section = params.get(stage_cls.name)
+    if backend is not None:
+        section = dict(section or {})
+        section["backend"] = backend
+    config = build(stage_cls.config_cls, section, stage_cls.name, source)
+    if stage_cls.backends is not None:
+        name = getattr(config, "backend", None)
+        try:
+            stage_cls.backends.check(name)
+        except ValueError as exc:
+            raise ConfigError(f"{source}: {stage_cls.name}.backend: {exc}") from None
+    return stage_cls(config, run)
+
+
+def _empty_rejects() -> pa.Table:
+    return schemas.REJECTS.empty_table()
+
+
+def _to_table(rows: list[dict], schema: pa.Schema, stage: str) -> pa.Table:
+    names = set(schema.names)
+    for row in rows:
+        extra = set(row) - names
+        missing = names - set(row)
+        if extra or missing:
+            raise ValueError(f"{stage}: output row {row.get('id')} does not match the schema (extra {sorted(extra)}, missing {sorted(missing)})")
+    return pa.Table.from_pylist(rows, schema=schema)
+
+
+def run_stage(
+    stage: Stage,
+    data_dir: Path = Path("data"),
+    out_dir: Path | None = None,
+    selection: Selection | None = None,
+    progress: bool = True,
+    log: Callable[[str], None] | None = None,
+) -> RunSummary:
+    """Run ``stage`` over every chunk of its input, resuming from finished chunks."""
+    selection = selection or Selection()
+    data_dir = Path(data_dir)
+    if out_dir is None:
+        out_dir = data_dir / ("_debug" if selection.active else "") / stage.name
+    out_dir = Path(out_dir)
+    store = ChunkStore(out_dir)
+    summary = RunSummary(stage.name, out_dir)
+    t0 = time.perf_counter()
+
+    # --- the input chunks: (chunk index, loader of input rows, input fingerprint) --------------------------
+    inputs: list[tuple[int, Callable[[], list[dict]], Any]] = []
+    if stage.upstream is None:
+        rows = stage.source_rows()
+        cs = stage.run.chunk_size
+        for k in range(0, (len(rows) + cs - 1) // cs):
+            part = rows[k * cs : (k + 1) * cs]
+            inputs.append((k, (lambda part=part: part), fingerprint(part)))
+    else:
+        up = ChunkStore(data_dir / stage.upstream)
+        chunks = up.chunks()
+        if not chunks:
+            raise MissingInputError(
+                f"{stage.name}: no input in {up.root} — run the '{stage.upstream}' stage first "
+                f"(python -m pipeline run {stage.upstream}, or dvc repro -s {stage.upstream})"
+            )
+        for k in chunks:
+            fps = {stage.upstream: up.manifest(k)["fingerprint"]}
+            for other in stage.reads:
+                m = ChunkStore(data_dir / other).manifest(k)
+                if m is None:
+                    raise MissingInputError(f"{stage.name}: chunk {k} of '{other}' is missing in {data_dir / other}")
+                fps[other] = m["fingerprint"]
+            inputs.append((k, (lambda k=k: up.read(k).to_pylist()), fps))
+
+    identity = stage.identity()
+    identity["selection"] = selection.as_dict()
+    global_fp = fingerprint([fp for _, _, fp in inputs]) if stage.needs_all_inputs else None
+
+    if stage.needs_all_inputs:
+        def read_all(columns=None, other: str | None = None):
+            src = ChunkStore(data_dir / (other or stage.upstream))
+            for k, _, _ in inputs:
+                yield src.read(k, columns)
+
+        stage.ensure_setup()
+        stage.prepare(read_all)
+
+    remaining = selection.limit
+    total = None
+    if stage.upstream is not None and progress:
+        total = sum(ChunkStore(data_dir / stage.upstream).manifest(k).get("n_out", 0) for k, _, _ in inputs)
+    elif progress:
+        total = sum(len(load()) for _, load, _ in inputs)
+    bar = _progress(total, stage.name, enabled=progress)
+    prev_fp = None
+    done: list[int] = []
+    for k, load, in_fp in inputs:
+        if remaining is not None and remaining <= 0:
+            break
+        fp = fingerprint({**identity, "chunk": k, "inputs": in_fp, "previous": prev_fp, "global": global_fp,
+                          "limit_left": remaining})
+        prev_fp = fp if stage.chained else None
+        done.append(k)
+        if store.is_done(k, fp):
+            m = store.manifest(k)
+            _add(summary, m)
+            summary.chunks_skipped += 1
+            if remaining is not None:
+                remaining -= m["n_in"]
+            bar.update(m["n_in"])
+            continue
+        rows = load()
+        if selection.ids is not None:
+            rows = [r for r in rows if r["id"] in selection.ids]
+        if remaining is not None:
+            rows = rows[:remaining]
+            remaining -= len(rows)
+        stage.ensure_setup()
+        ctx = ChunkContext(stage.name, k, stage.run)
+        for other in stage.reads:
+            ctx.lookups[other] = {r["id"]: r for r in ChunkStore(data_dir / other).read(k).to_pylist()}
+        if stage.chained:
+            earlier = [j for j in done if j < k]
+            ctx.previous = lambda earlier=earlier: [r for j in earlier for r in store.read(j).to_pylist()]
+        t_chunk = time.perf_counter()
+        outs, rejects = _collect(stage, rows, ctx)
+        manifest = {
+            "stage": stage.name,
+            "chunk": k,
+            "fingerprint": fp,
+            "n_in": len(rows),
+            "n_out": len(outs),
+            "n_rejected": sum(1 for r in rejects if r.item is None),
+            "reasons": dict(sorted(collections.Counter(r.reason for r in rejects if r.item is None).items())),
+            "item_reasons": dict(sorted(collections.Counter(r.reason for r in rejects if r.item is not None).items())),
+        }
+        out_table = _to_table(outs, stage.schema, stage.name)
+        rej_table = pa.Table.from_pylist(
+            [{"id": r.id, "stage": stage.name, "item": r.item, "reason": r.reason, "detail": r.detail} for r in rejects],
+            schema=schemas.REJECTS,
+        )
+        store.write(k, out_table, rej_table, manifest, media_columns=stage.media_columns)
+        summary.computed_in += len(rows)
+        _add(summary, manifest)
+        bar.update(len(rows))
+        del t_chunk
+    bar.close()
+    removed = store.prune(done)
+    if removed and log:
+        log(f"{stage.name}: removed {len(removed)} stale chunk files")
+    stage.finalize(out_dir)
+    summary.chunks = len(done)
+    summary.seconds = time.perf_counter() - t0
+    if not selection.active:
+        write_json(
+            {"stage": stage.name, "seconds": round(summary.seconds, 3), "computed_in": summary.computed_in,
+             "samples_per_s": round(summary.computed_in / summary.seconds, 2) if summary.seconds else None,
+             "chunks": summary.chunks, "chunks_skipped": summary.chunks_skipped},
+            data_dir / "_logs" / f"{stage.name}.json",
+        )
+    return summary
+
+
+def _collect(stage: Stage, rows: list[dict], ctx: ChunkContext) -> tuple[list[dict], list[Reject]]:
+    in_ids = [r["id"] for r in rows]
+    if len(set(in_ids)) != len(in_ids):
+        raise AccountingError(f"{stage.name}: duplicate ids in the input of chunk {ctx.chunk}")
+    outs: list[dict] = []
+    rejects: list[Reject] = []
+    for result in stage.process(rows, ctx):
+        (rejects if isinstance(result, Reject) else outs).append(result)
+    out_ids = [r["id"] for r in outs]
+    rej_ids = [r.id for r in rejects if r.item is None]
+    left = out_ids + rej_ids
+    if sorted(left) != sorted(in_ids):
+        lost = sorted(set(in_ids) - set(left))
+        extra = sorted(set(left) - set(in_ids))
+        dup = sorted(i for i, n in collections.Counter(left).items() if n > 1)
+        raise AccountingError(
+            f"{stage.name} chunk {ctx.chunk}: in != out + rejected (lost {lost[:5]}, unexpected {extra[:5]}, "
+            f"duplicated {dup[:5]})"
+        )
+    unknown_items = sorted({r.id for r in rejects if r.item is not None} - set(in_ids))
+    if unknown_items:
+        raise AccountingError(f"{stage.name} chunk {ctx.chunk}: item rejects for unknown ids {unknown_items[:5]}")
+    return outs, rejects
+
+
+def _add(summary: RunSummary, manifest: dict) -> None:
+    summary.n_in += manifest["n_in"]
+    summary.n_out += manifest["n_out"]
+    summary.n_rejected += manifest["n_rejected"]
+    summary.reasons.update(manifest.get("reasons", {}))
+    summary.item_reasons.update(manifest.get("item_reasons", {}))
+
+
+class _NoBar:
+    def update(self, n: int) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def _progress(total: int | None, name: str, enabled: bool):
+    if not enabled:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=name, unit="sample", file=sys.stderr, disable=None, leave=False, dynamic_ncols=True)

@@ -1,0 +1,188 @@
+"""Arrow schemas of every intermediate and of the final shard.
+
+How each field decodes (units, coordinate conventions, mask encoding) is documented in
+``schemas/README.md``; keep the two in step (``tests/test_schemas.py`` checks every field is documented).
+
+Conventions, fixed once:
+- images: HWC uint8 RGB, stored encoded (PNG in intermediates and shards) as ``struct{bytes, path}``;
+- masks: COCO RLE (pycocotools, column-major, ``counts`` as the compressed UTF-8 string), ``size = [h, w]``;
+- boxes: XYXY in pixels of the stored image, pixel-edge coordinates (``x1 = last column + 1``);
+- grasps: ``(cx, cy, w, h, theta)`` in pixels / degrees: centre (x = column, y = row), opening width ``w``
+  along the closing direction, jaw size ``h``, ``theta`` turning +x toward +y (clockwise on screen).
+"""
+
+from __future__ import annotations
+
+import pyarrow as pa
+
+STR = pa.string()
+I32 = pa.int32()
+I64 = pa.int64()
+F32 = pa.float32()
+F64 = pa.float64()
+
+IMAGE = pa.struct([("bytes", pa.binary()), ("path", STR)])
+MASK = pa.struct([("size", pa.list_(I32)), ("counts", STR)])
+BBOX = pa.list_(F32)
+
+REJECTS = pa.schema(
+    [
+        ("id", STR),
+        ("stage", STR),
+        ("item", STR),  # null: the whole sample was rejected; else the object/part within it ("obj2", "obj2/part1")
+        ("reason", STR),
+        ("detail", STR),
+    ]
+)
+
+SCENE_OBJECT = pa.struct(
+    [
+        ("key", STR),
+        ("name", STR),
+        ("phrase", STR),
+        ("attributes", pa.list_(STR)),
+        ("material", STR),
+        ("color", STR),
+        ("parts", pa.list_(STR)),
+    ]
+)
+INSTRUCTION = pa.struct([("text", STR), ("level", STR), ("object_index", I32), ("part", STR)])
+
+_SCENE_FIELDS = [
+    ("id", STR),
+    ("index", I64),
+    ("description", STR),
+    ("surface", STR),
+    ("objects", pa.list_(SCENE_OBJECT)),
+    ("instructions", pa.list_(INSTRUCTION)),
+    ("backend", STR),
+    ("model", STR),
+]
+SCENES = pa.schema(_SCENE_FIELDS)
+DEDUP = pa.schema(_SCENE_FIELDS + [("nearest_id", STR), ("nearest_score", F64)])
+
+POSE = pa.struct(
+    [("cx", F64), ("cy", F64), ("angle_deg", F64), ("length_px", F64), ("flip", pa.bool_()), ("depth", I32)]
+)
+RENDER_PART = pa.struct([("part_index", I32), ("name", STR), ("mask", MASK)])
+RENDER_OBJECT = pa.struct(
+    [("object_index", I32), ("mask", MASK), ("parts", pa.list_(RENDER_PART)), ("pose", POSE)]
+)
+RENDER = pa.schema(
+    [
+        ("id", STR),
+        ("image", IMAGE),
+        ("width", I32),
+        ("height", I32),
+        ("objects", pa.list_(RENDER_OBJECT)),
+        ("backend", STR),
+        ("model", STR),
+    ]
+)
+
+GROUND_PART = pa.struct(
+    [("part_index", I32), ("name", STR), ("mask", MASK), ("bbox", BBOX), ("area", I64), ("score", F32)]
+)
+GROUND_OBJECT = pa.struct(
+    [
+        ("object_index", I32),
+        ("name", STR),
+        ("mask", MASK),
+        ("bbox", BBOX),
+        ("area", I64),
+        ("score", F32),
+        ("parts", pa.list_(GROUND_PART)),
+    ]
+)
+GROUND = pa.schema([("id", STR), ("objects", pa.list_(GROUND_OBJECT)), ("backend", STR), ("model", STR)])
+
+_GRASP_FIELDS = [
+    ("object_index", I32),
+    ("part_index", I32),
+    ("cx", F64),
+    ("cy", F64),
+    ("w", F64),
+    ("h", F64),
+    ("theta", F64),
+]
+CANDIDATE = pa.struct(_GRASP_FIELDS + [("proposal_score", F32)])
+GRASP = pa.schema([("id", STR), ("grasps", pa.list_(CANDIDATE)), ("backend", STR), ("model", STR)])
+
+SCORED = pa.struct(_GRASP_FIELDS + [("torque", F64), ("positive", pa.bool_())])
+FILTER = pa.schema([("id", STR), ("grasps", pa.list_(SCORED)), ("n_grasps", I32), ("n_positive", I32)])
+
+SPLIT_OBJECT = pa.struct(
+    [
+        ("object_index", I32),
+        ("category_id", I32),
+        ("category", STR),
+        ("match", STR),  # "catalog" | "embedding" | "unmatched"
+        ("match_score", F32),
+        ("category_split", STR),  # "base" | "new" | null when unmatched
+    ]
+)
+SPLIT = pa.schema([("id", STR), ("split", STR), ("objects", pa.list_(SPLIT_OBJECT))])
+
+SHARD_PART = pa.struct([("part_index", I32), ("name", STR), ("mask", MASK), ("bbox", BBOX), ("area", I64)])
+SHARD_OBJECT = pa.struct(
+    [
+        ("object_index", I32),
+        ("name", STR),
+        ("phrase", STR),
+        ("attributes", pa.list_(STR)),
+        ("material", STR),
+        ("color", STR),
+        ("category_id", I32),
+        ("category", STR),
+        ("category_split", STR),
+        ("mask", MASK),
+        ("bbox", BBOX),
+        ("area", I64),
+        ("parts", pa.list_(SHARD_PART)),
+    ]
+)
+SHARD_INSTRUCTION = pa.struct(
+    [("text", STR), ("level", STR), ("object_index", I32), ("part_index", I32), ("part", STR)]
+)
+PROVENANCE = pa.struct(
+    [
+        ("seed", I64),
+        ("index", I64),
+        ("scenes_backend", STR),
+        ("scenes_model", STR),
+        ("render_backend", STR),
+        ("render_model", STR),
+        ("ground_backend", STR),
+        ("ground_model", STR),
+        ("grasp_backend", STR),
+        ("grasp_model", STR),
+        ("dedup_nearest_id", STR),
+        ("dedup_nearest_score", F64),
+        ("pipeline_version", STR),
+    ]
+)
+SHARD = pa.schema(
+    [
+        ("id", STR),
+        ("image", IMAGE),
+        ("width", I32),
+        ("height", I32),
+        ("description", STR),
+        ("surface", STR),
+        ("split", STR),
+        ("objects", pa.list_(SHARD_OBJECT)),
+        ("grasps", pa.list_(SCORED)),
+        ("instructions", pa.list_(SHARD_INSTRUCTION)),
+        ("provenance", PROVENANCE),
+    ]
+)
+
+BY_STAGE = {
+    "scenes": SCENES,
+    "dedup": DEDUP,
+    "render": RENDER,
+    "ground": GROUND,
+    "grasp": GRASP,
+    "filter": FILTER,
+    "split": SPLIT,
+}

@@ -1,0 +1,105 @@
+import subprocess
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+
+from pipeline.config import ConfigError, build, check_sections, load_params, require, run_params
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@dataclass(frozen=True)
+class Inner:
+    k: int = 1
+
+    def __post_init__(self):
+        require(self.k > 0, "k", f"must be > 0, got {self.k}")
+
+
+@dataclass(frozen=True)
+class Cfg:
+    width: int = 4
+    ratio: float = 0.5
+    name: str | None = None
+    flag: bool = False
+    inner: Inner = field(default_factory=Inner)
+
+    def __post_init__(self):
+        require(self.width >= 1, "width", f"must be >= 1, got {self.width}")
+
+
+def test_defaults_and_coercion():
+    c = build(Cfg, {"ratio": 1, "inner": {"k": 3}}, "sec")
+    assert c == Cfg(ratio=1.0, inner=Inner(3))
+    assert isinstance(c.ratio, float)
+
+
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"widht": 3}, "sec.widht: unknown key"),
+        ({"width": "3"}, "sec.width: expected an integer"),
+        ({"width": True}, "sec.width: expected an integer"),
+        ({"width": 0}, "sec.width: must be >= 1, got 0"),
+        ({"flag": "yes"}, "sec.flag: expected true or false"),
+        ({"name": 5}, "sec.name: expected str or NoneType"),
+        ({"inner": {"k": 0}}, "sec.inner.k: must be > 0"),
+        ({"inner": {"kk": 1}}, "sec.inner.kk: unknown key"),
+        ({"inner": 3}, "sec.inner: must be a mapping"),
+    ],
+)
+def test_bad_values_name_the_key(data, message):
+    with pytest.raises(ConfigError, match=message.replace(".", r"\.")):
+        build(Cfg, data, "sec")
+
+
+def test_globals_and_sections():
+    assert run_params({"seed": 3, "chunk_size": 8}).chunk_size == 8
+    with pytest.raises(ConfigError, match="chunk_size: must be in"):
+        run_params({"chunk_size": 0})
+    with pytest.raises(ConfigError, match="unknown top-level key 'rendr'"):
+        check_sections({"seed": 1, "rendr": {}}, ["render"])
+
+
+def test_load_params_errors(tmp_path):
+    with pytest.raises(ConfigError, match="not found"):
+        load_params(tmp_path / "missing.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("seed: [1,\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_params(bad)
+    lst = tmp_path / "list.yaml"
+    lst.write_text("- 1\n")
+    with pytest.raises(ConfigError, match="must be a mapping"):
+        load_params(lst)
+
+
+def test_repo_params_are_valid():
+    from pipeline.runner import make_stage
+    from stages import ORDER, get_stage
+
+    params = load_params(ROOT / "params.yaml")
+    check_sections(params, ORDER)
+    for name in ORDER:
+        make_stage(get_stage(name), params)
+
+
+def _cli(tmp_path, params_text, *args):
+    p = tmp_path / "params.yaml"
+    p.write_text(params_text)
+    return subprocess.run([sys.executable, "-m", "pipeline", "--params", str(p), *args], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_cli_fails_at_start_naming_the_key(tmp_path):
+    r = _cli(tmp_path, "render:\n  widht: 416\n", "run", "render", "--data", str(tmp_path / "data"))
+    assert r.returncode == 2
+    assert "render.widht: unknown key" in r.stderr
+    r = _cli(tmp_path, "render:\n  width: 8\n", "check")
+    assert r.returncode == 2 and "render.width: must be in [32, 4096], got 8" in r.stderr
+    r = _cli(tmp_path, "render:\n  backend: nope\n", "check")
+    assert r.returncode == 2 and "render.backend: render: unknown backend 'nope' (available: procedural)" in r.stderr
+    r = _cli(tmp_path, "seed: 1\n", "run", "ground", "--data", str(tmp_path / "data"))
+    assert r.returncode == 1 and "run the 'render' stage first" in r.stderr
