@@ -1,0 +1,18 @@
+"""The pipeline's stages, one module or package each, in DAG order.
+
+``get_stage(name)`` imports a stage lazily (importing this package imports no stage, so no heavy
+dependency is pulled in just to list them).
+"""
+
+from __future__ import annotations
+
+import importlib
+
+ORDER = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard", "report")
+
+
+def get_stage(name: str):
+    """The stage class registered as ``STAGE`` in ``stages.<name>``."""
+    if name not in ORDER:
+        raise KeyError(f"unknown stage '{name}' (stages: {', '.join(ORDER)})")
+    return importlib.import_module(f"stages.{name}").STAGE

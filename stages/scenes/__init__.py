@@ -1,0 +1,145 @@
+"""Stage 1, scenes: scene descriptions, object lists, part lists and grasp instructions.
+
+Backends (``scenes.backend``): ``template`` (offline; catalog + templates in ``prompts/``). A backend
+implements :class:`SceneBackend`; whatever it returns is checked by :func:`validate_scene`, so malformed
+output (e.g. from an LLM) becomes a reject with a reason instead of a crash.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+
+import schemas
+from pipeline.config import require
+from pipeline.ids import sample_id
+from pipeline.registry import Registry
+from pipeline.runner import ChunkContext, Reject, Stage
+
+BACKENDS = Registry("scenes")
+MAX_OBJECTS = 10  # the Grasp-Anything layout indexes objects with one digit
+
+
+@dataclass(frozen=True)
+class ScenesConfig:
+    backend: str = "template"
+    num_scenes: int = 300
+    min_objects: int = 2
+    max_objects: int = 5
+    extra_part_instruction: float = 0.5  # chance of a part-level instruction for a part other than the first
+    catalog: str | None = None  # path of an object catalog (default prompts/catalog.yaml)
+    templates: str | None = None  # path of the text templates (default prompts/templates.yaml)
+
+    def __post_init__(self) -> None:
+        require(1 <= self.num_scenes <= 100_000_000, "num_scenes", f"must be in [1, 1e8], got {self.num_scenes}")
+        require(1 <= self.min_objects <= MAX_OBJECTS, "min_objects", f"must be in [1, {MAX_OBJECTS}], got {self.min_objects}")
+        require(
+            self.min_objects <= self.max_objects <= MAX_OBJECTS,
+            "max_objects",
+            f"must be in [min_objects={self.min_objects}, {MAX_OBJECTS}], got {self.max_objects}",
+        )
+        require(0.0 <= self.extra_part_instruction <= 1.0, "extra_part_instruction", "must be in [0, 1]")
+
+
+class SceneError(ValueError):
+    """A backend could not produce a usable scene for one sample (reason code + detail)."""
+
+    def __init__(self, reason: str, detail: str):
+        super().__init__(f"{reason}: {detail}")
+        self.reason = reason
+        self.detail = detail
+
+
+class SceneBackend(Protocol):
+    name: str
+    model: str | None
+
+    def generate(self, index: int, rng: np.random.Generator) -> dict[str, Any]:
+        """Return ``{description, surface, objects, instructions}`` (see schemas.SCENES) or raise SceneError."""
+
+
+def validate_scene(scene: dict[str, Any]) -> str | None:
+    """Why a scene record is unusable, or None. Checks what later stages rely on."""
+    desc = scene.get("description")
+    if not isinstance(desc, str) or not desc.strip():
+        return "empty description"
+    objects = scene.get("objects") or []
+    if not objects:
+        return "no objects"
+    if len(objects) > MAX_OBJECTS:
+        return f"{len(objects)} objects (at most {MAX_OBJECTS})"
+    names = []
+    for i, obj in enumerate(objects):
+        if not obj.get("name"):
+            return f"object {i} has no name"
+        parts = obj.get("parts") or []
+        if not parts:
+            return f"object {i} ({obj['name']}) has no parts"
+        if len(set(parts)) != len(parts):
+            return f"object {i} ({obj['name']}) repeats a part: {parts}"
+        names.append(obj["phrase"] or obj["name"])
+    if len(set(names)) != len(names):
+        return f"two objects share a phrase, instructions would be ambiguous: {names}"
+    instructions = scene.get("instructions") or []
+    if not instructions:
+        return "no grasp instructions"
+    for ins in instructions:
+        j = ins.get("object_index")
+        if not isinstance(j, int) or not 0 <= j < len(objects):
+            return f"instruction {ins.get('text')!r} targets object {j}, scene has {len(objects)}"
+        if ins.get("part") not in objects[j]["parts"]:
+            return f"instruction {ins.get('text')!r} targets part {ins.get('part')!r} not in {objects[j]['parts']}"
+        if ins.get("level") not in ("object", "part"):
+            return f"instruction level {ins.get('level')!r}"
+    return None
+
+
+class ScenesStage(Stage):
+    name = "scenes"
+    upstream = None
+    config_cls = ScenesConfig
+    schema = schemas.SCENES
+    code = ("stages/__init__.py", "stages/scenes", "prompts/catalog.yaml", "prompts/materials.yaml",
+            "prompts/templates.yaml", "prompts/lvis_v1_categories.tsv")
+    backends = BACKENDS
+
+    def setup(self) -> None:
+        self.backend = BACKENDS.create(self.config.backend, self.config)
+
+    def source_rows(self) -> list[dict]:
+        return [{"id": sample_id(self.run.seed, i), "index": i} for i in range(self.config.num_scenes)]
+
+    def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
+        for row in rows:
+            try:
+                scene = self.backend.generate(row["index"], ctx.rng(row["id"]))
+            except SceneError as exc:
+                yield Reject(row["id"], exc.reason, exc.detail)
+                continue
+            why = validate_scene(scene)
+            if why is not None:
+                yield Reject(row["id"], "invalid_scene", why)
+                continue
+            yield {
+                "id": row["id"],
+                "index": row["index"],
+                "description": scene["description"],
+                "surface": scene.get("surface"),
+                "objects": scene["objects"],
+                "instructions": scene["instructions"],
+                "backend": self.backend.name,
+                "model": self.backend.model,
+            }
+
+
+@BACKENDS.register("template")
+def _template(config: ScenesConfig):
+    from stages.scenes.template import TemplateBackend
+
+    return TemplateBackend.from_config(config)
+
+
+STAGE = ScenesStage

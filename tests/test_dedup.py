@@ -1,0 +1,80 @@
+import numpy as np
+import pytest
+
+from stages.dedup import DedupConfig, deduplicate
+
+
+def jaccard(cands, refs):
+    out = []
+    for a, b in zip(cands, refs):
+        x, y = set(a.lower().split()), set(b.lower().split())
+        out.append(len(x & y) / len(x | y))
+    return np.array(out)
+
+
+SCENES = [
+    ("s0", "a steel knife and a plate on a wooden table"),
+    ("s1", "a steel knife and a plate on a wooden table"),  # exact duplicate of s0
+    ("s2", "a red mug beside a pair of scissors on a desk"),
+    # word sets: s0 = {a steel knife and plate on wooden table} (8); s3 adds {an, oak}, drops wooden: 7 / 10
+    ("s3", "a steel knife and a plate on an oak table"),
+    # s2 = {a red mug beside pair of scissors on desk} (9); s4 adds white: 9 / 10
+    ("s4", "a red mug beside a pair of scissors on a white desk"),
+]
+
+
+def test_planted_duplicates_by_hand():
+    d = deduplicate(SCENES, [], jaccard, threshold=0.85)
+    assert [x.kept for x in d] == [True, False, True, True, False]
+    assert d[1].nearest_id == "s0" and d[1].score == pytest.approx(1.0)
+    assert d[3].nearest_id == "s0" and d[3].score == pytest.approx(0.7)
+    assert d[4].nearest_id == "s2" and d[4].score == pytest.approx(0.9)
+    assert d[0].nearest_id is None and d[0].score is None
+
+
+def test_only_kept_scenes_count_and_threshold_is_strict():
+    # s1 is dropped, so a later copy of s1 is compared with s0 (kept), not with s1
+    d = deduplicate([("t", SCENES[0][1])], [SCENES[2]], jaccard, threshold=0.85)
+    assert d[0].kept and d[0].nearest_id == "s2"
+    d = deduplicate(SCENES[3:4], SCENES[:1], jaccard, threshold=0.7)  # equal to the threshold: kept
+    assert d[0].kept
+
+
+def test_candidate_retrieval_scores_only_the_nearest():
+    # embeddings: unit vectors; the query is nearest to k1, so with candidates=1 only k1 is scored
+    kept = [("k0", "x y z"), ("k1", "a b c")]
+    new = [("n", "a b c")]
+    emb_kept = np.array([[1.0, 0.0], [0.0, 1.0]])
+    emb_new = np.array([[0.0, 1.0]])
+    calls = []
+
+    def scorer(c, r):
+        calls.append(list(r))
+        return jaccard(c, r)
+
+    d = deduplicate(new, kept, scorer, 0.85, candidates=1, new_embeddings=emb_new, kept_embeddings=emb_kept)
+    assert calls == [["a b c"]]
+    assert not d[0].kept and d[0].nearest_id == "k1"
+
+
+def test_config_ranges():
+    with pytest.raises(ValueError, match="threshold"):
+        DedupConfig(threshold=0.0)
+    with pytest.raises(ValueError, match="candidates"):
+        DedupConfig(candidates=-1)
+
+
+@pytest.mark.slow
+def test_real_bertscore_minilm_on_planted_near_duplicates():
+    from stages.dedup import BertScorePairs
+
+    score = BertScorePairs(DedupConfig())
+    a = "A steel knife, a polished fork and a pristine ceramic plate on a wooden table."
+    near = "A steel knife, a polished fork and a pristine porcelain plate on a wooden table."
+    other = "A red plastic mug and a pair of scissors lie on a marble countertop under warm light."
+    f = score([a, a, a], [a, near, other])
+    assert f[0] == pytest.approx(1.0, abs=1e-5)
+    assert f[1] > 0.85  # DESIGN.md: a near-duplicate pair scores about 0.96
+    assert f[2] < 0.6
+    d = deduplicate([("a", a), ("b", near), ("c", other)], [], score, 0.85)
+    assert [x.kept for x in d] == [True, False, True]
