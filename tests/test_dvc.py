@@ -1,0 +1,43 @@
+"""dvc.yaml must say what the stage classes do: the command, the params keys, the code and data deps."""
+
+from pathlib import Path
+
+import yaml
+
+from pipeline.runner import CORE_CODE
+from stages import ORDER, get_stage
+
+ROOT = Path(__file__).resolve().parent.parent
+DVC = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+
+
+def test_every_stage_is_in_the_dag_in_order():
+    assert list(DVC) == list(ORDER)
+
+
+def test_cmd_params_and_deps_match_the_stage_declarations():
+    for name in ORDER:
+        cls, entry = get_stage(name), DVC[name]
+        assert entry["cmd"].startswith(f"python -m pipeline run {name}"), name
+        assert entry["params"] == ["seed", "chunk_size", name], name
+        deps = set(entry["deps"])
+        code = set(CORE_CODE) | set(cls.code) | {"stages/__init__.py", f"stages/{name}" if (ROOT / "stages" / name).is_dir() else f"stages/{name}.py"}
+        assert code <= deps, f"{name}: code deps missing from dvc.yaml: {sorted(code - deps)}"
+        data = {d for d in deps if d.startswith("data/")}
+        if name not in ("shard", "report"):
+            wanted = {f"data/{s}" for s in ((cls.upstream,) if cls.upstream else ()) + cls.reads}
+            assert data == wanted, f"{name}: data deps {sorted(data)} != {sorted(wanted)}"
+        for dep in deps - data:
+            assert (ROOT / dep).exists(), f"{name}: dep {dep} does not exist"
+
+
+def test_shard_and_report_depend_on_every_stage_output():
+    from stages.shard import SOURCES
+
+    assert {f"data/{s}" for s in SOURCES} | {"data/grasp"} <= set(DVC["shard"]["deps"])
+    assert {f"data/{s}" for s in ORDER if s not in ("shard", "report")} | {"data/shard"} <= set(DVC["report"]["deps"])
+
+
+def test_dvc_config_turns_off_analytics_and_update_checks():
+    text = (ROOT / ".dvc" / "config").read_text()
+    assert "analytics = false" in text and "check_update = false" in text

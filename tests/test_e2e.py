@@ -1,0 +1,173 @@
+"""The whole DAG on a tiny config: outputs load, every scene is accounted for, the leakage rule holds,
+T~ agrees with an independent per-grasp computation, two runs give the same bytes, and a stage killed
+mid-run resumes to the bytes of an uninterrupted run."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from pipeline.cli import main
+from pipeline.masks import decode_mask
+from stages import ORDER
+
+ROOT = Path(__file__).resolve().parent.parent
+pytestmark = pytest.mark.slow
+
+
+def _params(root: Path, num_scenes=16, chunk_size=4, seed=5) -> Path:
+    p = root / "params.yaml"
+    p.write_text(
+        f"seed: {seed}\nchunk_size: {chunk_size}\nscenes:\n  num_scenes: {num_scenes}\n"
+        f"shard:\n  out_dir: {root / 'shards'}\n  max_rows: 5\n"
+        f"report:\n  metrics: {root / 'metrics.json'}\n  timings: {root / 'timings.json'}\n"
+    )
+    return p
+
+
+def run_all(root: Path, **kw) -> None:
+    root.mkdir(parents=True, exist_ok=True)
+    params = _params(root, **kw)
+    for stage in ORDER:
+        assert main(["--params", str(params), "run", stage, "--data", str(root / "data"), "--no-progress"]) == 0, stage
+
+
+def _tree_bytes(d: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file() and "_logs" not in p.parts}
+
+
+@pytest.fixture(scope="module")
+def run_a(tmp_path_factory):
+    root = tmp_path_factory.mktemp("run_a")
+    run_all(root)
+    return root
+
+
+def test_metrics_account_for_every_scene(run_a):
+    m = json.loads((run_a / "metrics.json").read_text())
+    acc = m["accounting"]
+    assert acc["scenes"] == 16 and acc["complete"]
+    assert acc["in_shards"] + acc["rejected"] == 16
+    assert all(s["balanced"] for s in m["stages"].values())
+    rows = sum(pq.ParquetFile(p).metadata.num_rows for p in (run_a / "shards").glob("*.parquet"))
+    assert rows == acc["in_shards"] == sum(m["split"]["images"].values())
+    assert m["torque"]["grasps"] > 0 and 0 < m["torque"]["positive_fraction"] <= 1
+
+
+def test_shards_load_with_datasets_and_pandas(run_a):
+    import datasets
+    import pandas as pd
+
+    shards = run_a / "shards"
+    files = sorted(p.name for p in shards.glob("*.parquet"))
+    assert all(f.split("-")[0] in ("base", "new") and f.endswith(".parquet") for f in files)
+    # max_rows 5: several shards per split, named <split>-SSSSS-of-NNNNN
+    n_base = len([f for f in files if f.startswith("base-")])
+    assert f"base-00000-of-{n_base:05d}.parquet" in files
+    flat = datasets.load_dataset("parquet", data_dir=str(shards), cache_dir=str(run_a / "hf"))
+    by_card = datasets.load_dataset(str(shards), cache_dir=str(run_a / "hf2"))
+    assert set(by_card) == {"base", "new"}
+    assert sum(len(v) for v in by_card.values()) == sum(len(v) for v in flat.values())
+    ex = by_card["base"][0]
+    assert ex["image"].size == (416, 416) and ex["image"].mode == "RGB"
+    assert ex["split"] == "base"
+    df = pd.read_parquet(shards / files[0])
+    assert {"id", "image", "objects", "grasps", "instructions", "provenance"} <= set(df.columns)
+    card = (shards / "README.md").read_text()
+    assert "configs:" in card and f"| base | {len(by_card['base'])} |" in card
+
+
+def test_leakage_rule_and_category_table(run_a):
+    cats = json.loads((run_a / "data" / "split" / "categories.json").read_text())["categories"]
+    side = {c["category"]: c["side"] for c in cats}
+    n = len(cats)
+    assert sum(s == "base" for s in side.values()) == int(np.floor(0.7 * n + 0.5))
+    counts = [c["objects"] for c in cats]
+    assert counts == sorted(counts, reverse=True)
+    seen = {}
+    for p in (run_a / "shards").glob("*.parquet"):
+        for row in pq.read_table(p, columns=["id", "split", "objects"]).to_pylist():
+            assert row["id"] not in seen
+            seen[row["id"]] = row["split"]
+            sides = {side[o["category"]] for o in row["objects"]}
+            assert all(o["category_split"] == side[o["category"]] for o in row["objects"])
+            if row["split"] == "base":
+                assert sides == {"base"}
+            else:
+                assert "new" in sides
+
+
+def test_stored_torque_matches_the_per_grasp_reference(run_a):
+    from stages.filter import torque_surrogate_reference
+
+    checked = 0
+    for p in sorted((run_a / "shards").glob("*.parquet"))[:2]:
+        for row in pq.read_table(p, columns=["objects", "grasps"]).to_pylist():
+            masks = {(o["object_index"], q["part_index"]): decode_mask(q["mask"]) for o in row["objects"] for q in o["parts"]}
+            for key, mask in masks.items():
+                gs = [g for g in row["grasps"] if (g["object_index"], g["part_index"]) == key]
+                if not gs:
+                    continue
+                arr = np.array([[g[c] for c in ("cx", "cy", "w", "h", "theta")] for g in gs])
+                ref = torque_surrogate_reference(mask, arr)
+                got = np.array([g["torque"] for g in gs])
+                np.testing.assert_allclose(got, ref, rtol=1e-9, atol=1e-6)
+                assert [g["positive"] for g in gs] == list(ref > 0)
+                checked += len(gs)
+    assert checked > 50
+
+
+def test_two_runs_give_identical_bytes_and_a_rerun_recomputes_nothing(run_a, tmp_path):
+    run_all(tmp_path / "b")
+    a, b = _tree_bytes(run_a / "shards"), _tree_bytes(tmp_path / "b" / "shards")
+    assert a.keys() == b.keys() and a == b
+    for stage in ORDER[:-2]:
+        assert _tree_bytes(run_a / "data" / stage) == _tree_bytes(tmp_path / "b" / "data" / stage), stage
+    assert (run_a / "metrics.json").read_bytes() == (tmp_path / "b" / "metrics.json").read_bytes()
+    before = _tree_bytes(tmp_path / "b" / "data")
+    run_all(tmp_path / "b")
+    for stage in ORDER[:-1]:
+        log = json.loads((tmp_path / "b" / "data" / "_logs" / f"{stage}.json").read_text())
+        assert log["computed_in"] == 0, stage  # everything was up to date
+    assert _tree_bytes(tmp_path / "b" / "data") == before
+
+
+@pytest.mark.parametrize("stage", ["dedup", "render"])
+def test_kill_mid_stage_then_rerun_gives_the_uninterrupted_bytes(tmp_path, stage):
+    upstream = ORDER[: ORDER.index(stage)]
+    roots = {name: tmp_path / name for name in ("clean", "killed")}
+    for root in roots.values():
+        root.mkdir()
+        params = _params(root, num_scenes=24, chunk_size=2)
+        for s in upstream:
+            assert main(["--params", str(params), "run", s, "--data", str(root / "data"), "--no-progress"]) == 0
+    clean = roots["clean"]
+    assert main(["--params", str(clean / "params.yaml"), "run", stage, "--data", str(clean / "data"), "--no-progress"]) == 0
+
+    killed = roots["killed"]
+    cmd = [sys.executable, "-m", "pipeline", "--params", str(killed / "params.yaml"), "run", stage,
+           "--data", str(killed / "data"), "--no-progress"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env={**os.environ, "OMP_NUM_THREADS": "1"})
+    target = killed / "data" / stage / "chunk-00002.json"
+    deadline = time.monotonic() + 120
+    while not target.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.002)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = sorted((killed / "data" / stage).glob("chunk-*.json"))
+    assert 3 <= len(done) < 12, f"the kill landed after {len(done)} of 12 chunks; the test needs it mid-run"
+    assert main(["--params", str(killed / "params.yaml"), "run", stage, "--data", str(killed / "data"), "--no-progress"]) == 0
+    log = json.loads((killed / "data" / "_logs" / f"{stage}.json").read_text())
+    assert log["chunks_skipped"] >= 3
+    assert _tree_bytes(clean / "data" / stage) == _tree_bytes(killed / "data" / stage)
