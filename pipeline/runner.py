@@ -65,7 +65,12 @@ class ChunkContext:
     chunk: int
     run: RunParams
     lookups: dict[str, dict[str, dict]] = field(default_factory=dict)
-    previous: Callable[[], list[dict]] = lambda: []
+    earlier: list[int] = field(default_factory=list)  # chained stages: this stage's chunks before this one
+    read_own: Callable[[int], list[dict]] = lambda k: []  # chained stages: the output rows of chunk k
+
+    def previous(self) -> list[dict]:
+        """Chained stages: every output row of this stage's earlier chunks, in order."""
+        return [r for j in self.earlier for r in self.read_own(j)]
 
     def rng(self, sample_id: str, *extra: object):
         """The generator for this (run seed, sample, stage[, extra])."""
@@ -304,8 +309,8 @@ def run_stage(
         for other in stage.reads:
             ctx.lookups[other] = {r["id"]: r for r in ChunkStore(data_dir / other).read(k).to_pylist()}
         if stage.chained:
-            earlier = [j for j in done if j < k]
-            ctx.previous = lambda earlier=earlier: [r for j in earlier for r in store.read(j).to_pylist()]
+            ctx.earlier = [j for j in done if j < k]
+            ctx.read_own = lambda j: store.read(j).to_pylist()
         t_chunk = time.perf_counter()
         outs, rejects = _collect(stage, rows, ctx)
         manifest = {

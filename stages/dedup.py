@@ -141,6 +141,8 @@ class DedupStage(Stage):
         self.score_pairs = BertScorePairs(self.config, self._idf_sents)
         self.encoder = shared_encoder(self.config.model) if self.config.candidates > 0 else None
         self._emb_cache: dict[str, np.ndarray] = {}
+        self._pool: list[dict] = []  # kept scenes of the chunks in self._pooled, in chunk order
+        self._pooled: list[int] = []
 
     def prepare(self, read_all) -> None:
         self._idf_sents = [d for t in read_all(["description"]) for d in t.column("description").to_pylist()]
@@ -157,8 +159,17 @@ class DedupStage(Stage):
         dim = self.encoder.model.config.hidden_size
         return np.stack([self._emb_cache[r["id"]] for r in rows]) if rows else np.zeros((0, dim), np.float32)
 
+    def _previous(self, ctx: ChunkContext) -> list[dict]:
+        """Kept scenes of every earlier chunk, read from disk once per run and then extended in memory."""
+        if self._pooled != ctx.earlier[: len(self._pooled)]:
+            self._pool, self._pooled = [], []
+        for j in ctx.earlier[len(self._pooled):]:
+            self._pool += [{"id": r["id"], "description": r["description"]} for r in ctx.read_own(j)]
+            self._pooled.append(j)
+        return self._pool
+
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
-        previous = ctx.previous()
+        previous = self._previous(ctx)
         decisions = deduplicate(
             [(r["id"], r["description"]) for r in rows],
             [(r["id"], r["description"]) for r in previous],
