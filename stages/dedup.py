@@ -5,15 +5,17 @@ Rule (paper Sec. 3.2): a scene whose BERTScore F1 against an earlier *kept* scen
 index order, so which of two near-duplicates survives does not depend on chunking.
 
 BERTScore comes from the ``bert_score`` library with a local encoder (default: the packaged
-all-MiniLM-L6-v2, 6 layers; raw F1, no idf, no baseline rescaling — both available as params). Scoring
-all earlier scenes costs O(n^2) pairs, so with ``dedup.candidates = k > 0`` only the k earlier kept scenes
-nearest by sentence embedding (mean-pooled MiniLM, cosine) are scored exactly; ``0`` scores them all.
+all-MiniLM-L6-v2, 6 layers; raw F1, no idf, no baseline rescaling — both available as params). Each
+sentence is encoded once; scoring all earlier scenes still costs O(n^2) pairs, so with
+``dedup.candidates = k > 0`` only the k earlier kept scenes nearest by sentence embedding (the same
+encoder's mean-pooled output, cosine) are scored exactly; ``0`` scores them all.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterable, Sequence
+from collections import defaultdict
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,7 +24,7 @@ import schemas
 from pipeline.config import require
 from pipeline.runner import ChunkContext, Reject, Stage
 
-ScorePairs = Callable[[list[str], list[str]], np.ndarray]
+Score = Callable[[tuple[str, str], list[tuple[str, str]]], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -53,62 +55,76 @@ class Decision:
 def deduplicate(
     new: Sequence[tuple[str, str]],
     kept: Sequence[tuple[str, str]],
-    score_pairs: ScorePairs,
+    score: Score,
     threshold: float,
     candidates: int = 0,
-    new_embeddings: np.ndarray | None = None,
-    kept_embeddings: np.ndarray | None = None,
+    embeddings: Mapping[str, np.ndarray] | None = None,
 ) -> list[Decision]:
-    """Decide, in order, which of ``new`` (id, text) pairs to keep.
+    """Decide, in order, which of the ``new`` (id, text) scenes to keep.
 
-    ``kept`` are earlier kept scenes. A new scene is dropped iff its score against some earlier kept scene
-    (including ones kept earlier in ``new``) is ``> threshold``. With ``candidates > 0`` and unit-norm
-    embeddings of both lists, only the ``candidates`` kept scenes with the highest cosine are scored.
+    ``kept`` are earlier kept scenes. A new scene is dropped iff ``score`` against some earlier kept
+    scene (including ones kept earlier in ``new``) is ``> threshold``; ``score(scene, refs)`` returns
+    one score per ref. With ``candidates = k > 0`` and unit-norm ``embeddings`` by id, only the k kept
+    scenes with the highest cosine are scored (ties keep the earlier scene).
     """
-    pool_ids = [i for i, _ in kept]
-    pool_texts = [t for _, t in kept]
-    use_knn = candidates > 0 and new_embeddings is not None and kept_embeddings is not None
-    if use_knn:
-        pool_emb = list(kept_embeddings)
-        new_emb = new_embeddings
+    pool = list(kept)
+    use_knn = candidates > 0 and embeddings is not None
+    pool_emb = [embeddings[i] for i, _ in pool] if use_knn else []
     decisions = []
-    for n, (sid, text) in enumerate(new):
-        idx = np.arange(len(pool_ids))
-        if use_knn and len(idx) > candidates:
-            sims = np.stack(pool_emb) @ new_emb[n]
-            idx = np.sort(np.argsort(-sims, kind="stable")[:candidates])
-        if len(idx) == 0:
-            decisions.append(Decision(sid, True, None, None))
+    for scene in new:
+        refs = pool
+        if use_knn and len(pool) > candidates:
+            sims = np.stack(pool_emb) @ embeddings[scene[0]]
+            refs = [pool[j] for j in np.sort(np.argsort(-sims, kind="stable")[:candidates])]
+        if not refs:
+            decisions.append(Decision(scene[0], True, None, None))
         else:
-            scores = np.asarray(score_pairs([text] * len(idx), [pool_texts[j] for j in idx]), dtype=np.float64)
+            scores = np.asarray(score(scene, refs), dtype=np.float64)
             b = int(np.argmax(scores))
-            best, nearest = float(scores[b]), pool_ids[int(idx[b])]
-            decisions.append(Decision(sid, not best > threshold, nearest, best))
+            best = float(scores[b])
+            decisions.append(Decision(scene[0], not best > threshold, refs[b][0], best))
         if decisions[-1].kept:
-            pool_ids.append(sid)
-            pool_texts.append(text)
+            pool.append(scene)
             if use_knn:
-                pool_emb.append(new_emb[n])
+                pool_emb.append(embeddings[scene[0]])
     return decisions
 
 
-class BertScorePairs:
-    """``bert_score.BERTScorer`` over a local encoder; returns F1 per (candidate, reference) pair."""
+@dataclass(frozen=True)
+class Encoded:
+    """One sentence through the encoder: bert_score's token embeddings, mask and idf weights, and the
+    L2-normalised mean-pooled sentence embedding used for candidate retrieval."""
+
+    embedding: "torch.Tensor"  # (1, L, D)
+    mask: "torch.Tensor"  # (1, L)
+    idf: "torch.Tensor"  # (1, L)
+    pooled: np.ndarray  # (D,) float32, unit norm
+
+
+class BertScore:
+    """BERTScore F1 from the ``bert_score`` library, with every sentence encoded once and on its own.
+
+    ``bert_score.BERTScorer.score`` re-encodes both sides of every pair, so scoring a scene against its
+    candidates costs a forward pass per candidate. Here each sentence is encoded once (``encode``) with
+    bert_score's own ``get_bert_embedding``, and pairs are matched with its ``greedy_cos_idf``, so the
+    scores are the library's; encoding each sentence alone (batch of one, no padding) also makes them
+    independent of how scenes fall into chunks, which keeps resumed runs byte-identical.
+    """
 
     def __init__(self, config: DedupConfig, idf_sents: list[str] | None = None):
         os.environ.setdefault("HF_HUB_OFFLINE", "1")
+        import torch
         from bert_score import BERTScorer
         from transformers.utils import logging as hf_logging
 
-        hf_logging.disable_progress_bar()
-
         from pipeline.text_embed import resolve_model
 
+        hf_logging.disable_progress_bar()
+        self._torch = torch
         self.path = resolve_model(config.model)
         self.scorer = BERTScorer(
             model_type=self.path,
             num_layers=config.num_layers,
-            batch_size=config.batch_size,
             idf=config.idf,
             idf_sents=idf_sents,
             rescale_with_baseline=config.baseline_path is not None,
@@ -116,10 +132,38 @@ class BertScorePairs:
             lang="en",
             device="cpu",
         )
+        tok = self.scorer._tokenizer
+        if config.idf:
+            self.idf_dict = self.scorer._idf_dict
+        else:  # what BERTScorer.score uses without idf: uniform weights, special tokens excluded
+            self.idf_dict = defaultdict(lambda: 1.0)
+            self.idf_dict[tok.sep_token_id] = 0
+            self.idf_dict[tok.cls_token_id] = 0
+        self.baseline = float(self.scorer.baseline_vals[2]) if config.baseline_path is not None else None
+
+    def encode(self, text: str) -> Encoded:
+        from bert_score.utils import get_bert_embedding
+
+        emb, mask, idf = get_bert_embedding([text], self.scorer._model, self.scorer._tokenizer, self.idf_dict,
+                                            device="cpu")
+        m = mask.unsqueeze(-1).to(emb.dtype)
+        pooled = (emb * m).sum(1) / m.sum(1)
+        pooled = self._torch.nn.functional.normalize(pooled, dim=-1)[0].numpy().astype(np.float32)
+        return Encoded(emb, mask, idf, pooled)
+
+    def f1(self, cand: Encoded, ref: Encoded) -> float:
+        from bert_score.utils import greedy_cos_idf
+
+        # greedy_cos_idf normalises its embedding arguments in place: hand it copies
+        _, _, f = greedy_cos_idf(ref.embedding.clone(), ref.mask, ref.idf, cand.embedding.clone(), cand.mask, cand.idf)
+        f = float(f[0])
+        if self.baseline is not None:
+            f = (f - self.baseline) / (1 - self.baseline)
+        return f
 
     def __call__(self, cands: list[str], refs: list[str]) -> np.ndarray:
-        _, _, f1 = self.scorer.score(cands, refs, batch_size=len(cands) or 1)
-        return f1.numpy()
+        """F1 of each (candidate, reference) pair of texts."""
+        return np.array([self.f1(self.encode(c), self.encode(r)) for c, r in zip(cands, refs)])
 
 
 class DedupStage(Stage):
@@ -135,54 +179,46 @@ class DedupStage(Stage):
         return self.config.idf
 
     def setup(self) -> None:
-        from pipeline.text_embed import shared_encoder
-
-        self._idf_sents = getattr(self, "_idf_sents", None)
-        self.score_pairs = BertScorePairs(self.config, self._idf_sents)
-        self.encoder = shared_encoder(self.config.model) if self.config.candidates > 0 else None
-        self._emb_cache: dict[str, np.ndarray] = {}
-        self._pool: list[dict] = []  # kept scenes of the chunks in self._pooled, in chunk order
+        self.bert = BertScore(self.config, getattr(self, "_idf_sents", None))
+        self._cache: dict[str, Encoded] = {}  # kept scenes, by id
+        self._pool: list[tuple[str, str]] = []  # (id, text) of kept scenes of the chunks in self._pooled
         self._pooled: list[int] = []
 
     def prepare(self, read_all) -> None:
         self._idf_sents = [d for t in read_all(["description"]) for d in t.column("description").to_pylist()]
         if self._ready:
-            self.score_pairs = BertScorePairs(self.config, self._idf_sents)
+            self.bert = BertScore(self.config, self._idf_sents)
+            self._cache.clear()
 
-    def _embeddings(self, rows: list[dict]) -> np.ndarray | None:
-        if self.encoder is None:
-            return None
-        missing = [r for r in rows if r["id"] not in self._emb_cache]
-        if missing:
-            for r, e in zip(missing, self.encoder.encode([r["description"] for r in missing])):
-                self._emb_cache[r["id"]] = e
-        dim = self.encoder.model.config.hidden_size
-        return np.stack([self._emb_cache[r["id"]] for r in rows]) if rows else np.zeros((0, dim), np.float32)
+    def _encoded(self, sid: str, text: str) -> Encoded:
+        if sid not in self._cache:
+            self._cache[sid] = self.bert.encode(text)
+        return self._cache[sid]
 
-    def _previous(self, ctx: ChunkContext) -> list[dict]:
+    def _previous(self, ctx: ChunkContext) -> list[tuple[str, str]]:
         """Kept scenes of every earlier chunk, read from disk once per run and then extended in memory."""
         if self._pooled != ctx.earlier[: len(self._pooled)]:
             self._pool, self._pooled = [], []
         for j in ctx.earlier[len(self._pooled):]:
-            self._pool += [{"id": r["id"], "description": r["description"]} for r in ctx.read_own(j)]
+            self._pool += [(r["id"], r["description"]) for r in ctx.read_own(j)]
             self._pooled.append(j)
         return self._pool
 
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
-        previous = self._previous(ctx)
-        decisions = deduplicate(
-            [(r["id"], r["description"]) for r in rows],
-            [(r["id"], r["description"]) for r in previous],
-            self.score_pairs,
-            self.config.threshold,
-            self.config.candidates,
-            new_embeddings=self._embeddings(rows),
-            kept_embeddings=self._embeddings(previous),
-        )
+        kept = self._previous(ctx)
+        new = [(r["id"], r["description"]) for r in rows]
+        enc = {sid: self._encoded(sid, text) for sid, text in kept + new}
+
+        def score(scene, refs):
+            return np.array([self.bert.f1(enc[scene[0]], enc[r]) for r, _ in refs])
+
+        embeddings = {sid: e.pooled for sid, e in enc.items()} if self.config.candidates > 0 else None
+        decisions = deduplicate(new, kept, score, self.config.threshold, self.config.candidates, embeddings)
         for row, d in zip(rows, decisions):
             if d.kept:
                 yield {**row, "nearest_id": d.nearest_id, "nearest_score": d.score}
             else:
+                self._cache.pop(row["id"], None)
                 yield Reject(row["id"], "near_duplicate",
                              f"BERTScore F1 {d.score:.4f} > {self.config.threshold} against kept scene {d.nearest_id}")
 

@@ -76,6 +76,12 @@ def build_metrics(data_dir: Path) -> dict:
     torque = np.concatenate(torque) if torque else np.zeros(0)
     pos = torque[torque > 0]
     per_sample_pos = np.concatenate(per_sample_pos) if per_sample_pos else np.zeros(0)
+    nearest = []
+    dstore = ChunkStore(data_dir / "dedup")
+    for k in dstore.chunks():
+        col = dstore.read(k, ["nearest_score"]).column("nearest_score").to_numpy(zero_copy_only=False)
+        nearest.append(col[~np.isnan(col.astype(np.float64))])
+    nearest = np.concatenate(nearest) if nearest else np.zeros(0)
     cats = json.loads((data_dir / "split" / "categories.json").read_text())["categories"]
     shard_manifest = ChunkStore(data_dir / "shard").manifest(0)
     scenes = stages["scenes"]["in"]
@@ -89,6 +95,8 @@ def build_metrics(data_dir: Path) -> dict:
             "rejected_by_stage": {n: s["rejected"] for n, s in stages.items()},
             "complete": scenes == stages["shard"]["out"] + rejected,
         },
+        "dedup": {"kept_nearest_F1": _quantiles(nearest.astype(np.float64)),
+                  "dropped": stages["dedup"]["rejected"]},
         "torque": {
             "grasps": int(len(torque)),
             "positive": int(len(pos)),

@@ -4,12 +4,9 @@ import pytest
 from stages.dedup import DedupConfig, deduplicate
 
 
-def jaccard(cands, refs):
-    out = []
-    for a, b in zip(cands, refs):
-        x, y = set(a.lower().split()), set(b.lower().split())
-        out.append(len(x & y) / len(x | y))
-    return np.array(out)
+def jaccard(scene, refs):
+    x = set(scene[1].lower().split())
+    return np.array([len(x & set(t.lower().split())) / len(x | set(t.lower().split())) for _, t in refs])
 
 
 SCENES = [
@@ -44,16 +41,15 @@ def test_candidate_retrieval_scores_only_the_nearest():
     # embeddings: unit vectors; the query is nearest to k1, so with candidates=1 only k1 is scored
     kept = [("k0", "x y z"), ("k1", "a b c")]
     new = [("n", "a b c")]
-    emb_kept = np.array([[1.0, 0.0], [0.0, 1.0]])
-    emb_new = np.array([[0.0, 1.0]])
+    emb = {"k0": np.array([1.0, 0.0]), "k1": np.array([0.0, 1.0]), "n": np.array([0.0, 1.0])}
     calls = []
 
-    def scorer(c, r):
-        calls.append(list(r))
-        return jaccard(c, r)
+    def scorer(scene, refs):
+        calls.append([i for i, _ in refs])
+        return jaccard(scene, refs)
 
-    d = deduplicate(new, kept, scorer, 0.85, candidates=1, new_embeddings=emb_new, kept_embeddings=emb_kept)
-    assert calls == [["a b c"]]
+    d = deduplicate(new, kept, scorer, 0.85, candidates=1, embeddings=emb)
+    assert calls == [["k1"]]
     assert not d[0].kept and d[0].nearest_id == "k1"
 
 
@@ -66,15 +62,23 @@ def test_config_ranges():
 
 @pytest.mark.slow
 def test_real_bertscore_minilm_on_planted_near_duplicates():
-    from stages.dedup import BertScorePairs
+    from stages.dedup import BertScore
 
-    score = BertScorePairs(DedupConfig())
+    bert = BertScore(DedupConfig())
     a = "A steel knife, a polished fork and a pristine ceramic plate on a wooden table."
     near = "A steel knife, a polished fork and a pristine porcelain plate on a wooden table."
     other = "A red plastic mug and a pair of scissors lie on a marble countertop under warm light."
-    f = score([a, a, a], [a, near, other])
+    f = bert([a, a, a], [a, near, other])
     assert f[0] == pytest.approx(1.0, abs=1e-5)
     assert f[1] > 0.85  # DESIGN.md: a near-duplicate pair scores about 0.96
     assert f[2] < 0.6
+    # the cached, one-sentence-at-a-time scores are the library's own BERTScorer.score F1
+    _, _, lib = bert.scorer.score([a, a, a, near], [a, near, other, other])
+    np.testing.assert_allclose(bert([a, a, a, near], [a, near, other, other]), lib.numpy(), atol=1e-5)
+
+    def score(scene, refs):
+        return bert([scene[1]] * len(refs), [t for _, t in refs])
+
     d = deduplicate([("a", a), ("b", near), ("c", other)], [], score, 0.85)
     assert [x.kept for x in d] == [True, False, True]
+    assert d[1].nearest_id == "a" and d[1].score == pytest.approx(f[1])
