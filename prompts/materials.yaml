@@ -113,3 +113,8 @@ surfaces:
   - {phrase: a black rubber mat, texture: rubber, color: [44, 44, 46], jitter: 6}
   - {phrase: a sheet of paper, texture: paper, color: [240, 238, 230], jitter: 4}
   - {phrase: a green cutting mat, texture: plastic, color: [50, 110, 80], jitter: 6}
+  # containers the objects lie in (seen from above, their floor fills the frame)
+  - {phrase: a wooden serving tray, texture: grain, color: [172, 120, 72], jitter: 12}
+  - {phrase: the bottom of a cardboard box, texture: paper, color: [186, 150, 106], jitter: 6}
+  - {phrase: a plastic storage tray, texture: plastic, color: [200, 204, 210], jitter: 6}
+  - {phrase: a metal baking sheet, texture: metal, color: [168, 170, 174], jitter: 6}

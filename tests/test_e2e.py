@@ -171,3 +171,17 @@ def test_kill_mid_stage_then_rerun_gives_the_uninterrupted_bytes(tmp_path, stage
     log = json.loads((killed / "data" / "_logs" / f"{stage}.json").read_text())
     assert log["chunks_skipped"] >= 3
     assert _tree_bytes(clean / "data" / stage) == _tree_bytes(killed / "data" / stage)
+
+
+@pytest.mark.parametrize("stage", ORDER)
+def test_every_stage_runs_alone_on_a_few_samples(run_a, stage, capsys):
+    params = run_a / "params.yaml"
+    rc = main(["--params", str(params), "run", stage, "--limit", "3", "--data", str(run_a / "data"), "--no-progress"])
+    assert rc == 0
+    line = capsys.readouterr().out.strip().splitlines()[-1]
+    if stage != "report":
+        assert line.startswith(f"{stage}: 3 in, "), line
+        assert "_debug" in line  # a debug run leaves the tracked outputs alone
+    if stage not in ("shard", "report"):
+        store_dir = run_a / "data" / "_debug" / stage
+        assert sum(json.loads(p.read_text())["n_in"] for p in store_dir.glob("chunk-*.json")) == 3

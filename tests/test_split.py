@@ -26,3 +26,15 @@ def test_leakage_rule():
 def test_config_range():
     with pytest.raises(ValueError, match="base_fraction"):
         SplitConfig(base_fraction=1.0)
+
+
+@pytest.mark.slow
+def test_free_text_names_match_lvis_by_embedding_or_are_unmatched():
+    from stages.split import LvisMatcher
+
+    m = LvisMatcher(threshold=0.6)
+    assert m.match({"key": "knife", "name": "whatever"})[1:3] == ("knife", "catalog")
+    cid, name, how, score = m.match({"key": None, "name": "coffee mug"})
+    assert (name, how) == ("mug", "embedding") and score >= 0.6
+    assert m.match({"key": None, "name": "xqzv plorbt"}) is None
+    assert "nearest LVIS name" in m.explain({"name": "xqzv plorbt"})

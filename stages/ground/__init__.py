@@ -18,6 +18,7 @@ import numpy as np
 
 import schemas
 from pipeline.config import require
+from pipeline.images import ImageDecodeError, decode_image
 from pipeline.masks import bbox_xyxy, decode_mask, encode_mask
 from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
@@ -52,8 +53,9 @@ class GroundBackend(Protocol):
     name: str
     model: str | None
 
-    def segment(self, scene: dict, rendered: dict) -> tuple[list[Segment], list[tuple[int, str, str]]]:
-        """Segments for the scene's objects, and (object_index, reason, detail) for objects not found."""
+    def segment(self, scene: dict, rendered: dict, image: np.ndarray) -> tuple[list[Segment], list[tuple[int, str, str]]]:
+        """Segments for the scene's objects in ``image`` ((H, W, 3) uint8 RGB), and
+        (object_index, reason, detail) for objects not found."""
 
 
 class RendererBackend:
@@ -62,7 +64,7 @@ class RendererBackend:
     name = "renderer"
     model = None
 
-    def segment(self, scene: dict, rendered: dict):
+    def segment(self, scene: dict, rendered: dict, image: np.ndarray):
         found, missing = [], []
         drawn = {o["object_index"]: o for o in rendered["objects"]}
         for i, obj in enumerate(scene["objects"]):
@@ -125,7 +127,16 @@ class GroundStage(Stage):
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
         for row in rows:
             scene = ctx.lookup("dedup", row["id"])
-            segments, missing = self.backend.segment(scene, row)
+            try:
+                image = decode_image(row["image"]["bytes"])
+            except ImageDecodeError as exc:
+                yield Reject(row["id"], "corrupt_image", f"{row['image']['path']}: {exc}")
+                continue
+            if image.shape[:2] != (row["height"], row["width"]):
+                yield Reject(row["id"], "corrupt_image",
+                             f"image is {image.shape[1]}x{image.shape[0]}, record says {row['width']}x{row['height']}")
+                continue
+            segments, missing = self.backend.segment(scene, row, image)
             for i, reason, detail in missing:
                 yield Reject(row["id"], reason, detail, item=f"obj{i}")
             records, dropped = ground_objects(scene, segments, self.config)
