@@ -115,13 +115,11 @@ def _coerce(value: Any, tp: Any, key: str, source: str) -> Any:
     if origin in (typing.Union, types.UnionType):
         if value is None and type(None) in args:
             return None
-        rest = [a for a in args if a is not type(None)]
-        errors = []
-        for option in rest:
+        for option in (a for a in args if a is not type(None)):
             try:
                 return _coerce(value, option, key, source)
-            except ConfigError as exc:
-                errors.append(str(exc))
+            except ConfigError:
+                pass
         fail(" or ".join(_name(a) for a in args))
     if origin is Literal:
         if value not in args:

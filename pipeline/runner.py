@@ -280,7 +280,7 @@ def run_stage(
         total = sum(ChunkStore(data_dir / stage.upstream).manifest(k).get("n_out", 0) for k, _, _ in inputs)
     elif progress:
         total = sum(len(load()) for _, load, _ in inputs)
-    bar = _progress(total, stage.name, enabled=progress)
+    bar = progress_bar(total, stage.name, enabled=progress)
     prev_fp = None
     done: list[int] = []
     for k, load, in_fp in inputs:
@@ -311,7 +311,6 @@ def run_stage(
         if stage.chained:
             ctx.earlier = [j for j in done if j < k]
             ctx.read_own = lambda j: store.read(j).to_pylist()
-        t_chunk = time.perf_counter()
         outs, rejects = _collect(stage, rows, ctx)
         manifest = {
             "stage": stage.name,
@@ -332,7 +331,6 @@ def run_stage(
         summary.computed_in += len(rows)
         _add(summary, manifest)
         bar.update(len(rows))
-        del t_chunk
     bar.close()
     removed = store.prune(done)
     if removed and log:
@@ -391,7 +389,7 @@ class _NoBar:
         pass
 
 
-def _progress(total: int | None, name: str, enabled: bool):
+def progress_bar(total: int | None, name: str, enabled: bool):
     if not enabled:
         return _NoBar()
     from tqdm import tqdm

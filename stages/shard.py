@@ -24,7 +24,7 @@ import pyarrow as pa
 
 import schemas
 from pipeline.config import require, to_dict
-from pipeline.runner import Reject, RunSummary, Selection, Stage, _progress
+from pipeline.runner import AccountingError, MissingInputError, Reject, RunSummary, Selection, Stage, progress_bar
 from pipeline.store import ChunkStore, code_version, fingerprint, write_json, write_parquet
 
 SOURCES = ("split", "dedup", "render", "ground", "filter")
@@ -169,8 +169,6 @@ class ShardStage(Stage):
         stores = {s: ChunkStore(data_dir / s) for s in SOURCES}
         chunks = stores["split"].chunks()
         if not chunks:
-            from pipeline.runner import MissingInputError
-
             raise MissingInputError(f"shard: no input in {stores['split'].root} — run the 'split' stage first")
         fps = {s: [stores[s].manifest(k)["fingerprint"] for k in chunks] for s in SOURCES}
         fp = fingerprint({**self.identity(), "inputs": fps, "selection": selection.as_dict()})
@@ -193,7 +191,7 @@ class ShardStage(Stage):
         remaining = selection.limit
         version = code_version(("pipeline", "schemas", "stages"))[:12]
         total = sum(stores["split"].manifest(k)["n_out"] for k in chunks)
-        bar = _progress(total, self.name, enabled=progress)
+        bar = progress_bar(total, self.name, enabled=progress)
         for k in chunks:
             tables = {s: {r["id"]: r for r in stores[s].read(k).to_pylist()} for s in SOURCES if s != "split"}
             grasp_meta = {r["id"]: r for r in ChunkStore(data_dir / "grasp").read(k, ["id", "backend", "model"]).to_pylist()}
@@ -231,8 +229,6 @@ class ShardStage(Stage):
         sample_rejects = [r for r in rejects if r.item is None]
         n_out = sum(counts.values())
         if n_in != n_out + len(sample_rejects):
-            from pipeline.runner import AccountingError
-
             raise AccountingError(f"shard: {n_in} in != {n_out} out + {len(sample_rejects)} rejected")
         write_card(out / "README.md", counts, files, self.config, self.run.seed)
         manifest = {
