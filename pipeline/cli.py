@@ -1,6 +1,7 @@
 """Command line: ``python -m pipeline <command>``.
 
     run <stage> [--limit N] [--ids ID,...] [--backend NAME]   run one stage (DVC calls this)
+    export FORMAT --out DIR                                   shards -> grasp-anything | grasp-anything-pp | jacquard
     check                                                     validate every section of params.yaml
     stages                                                    list stages and their backends
 
@@ -47,6 +48,11 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--data", default="data", help="data directory (default: data)")
     r.add_argument("--out", help="output directory (default: data/<stage>, or data/_debug/<stage> for debug runs)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    e = sub.add_parser("export", help="write the shards in a training repository's layout")
+    e.add_argument("format", choices=("grasp-anything", "grasp-anything-pp", "jacquard"))
+    e.add_argument("--out", required=True, help="output directory")
+    e.add_argument("--shards", default=None, help="shard directory (default: shard.out_dir from params)")
+    e.add_argument("--split", nargs="+", default=["base", "new"], choices=["base", "new"])
     sub.add_parser("check", help="validate params.yaml")
     sub.add_parser("stages", help="list stages and backends")
     return p
@@ -63,6 +69,16 @@ def main(argv: list[str] | None = None) -> int:
             for name in ORDER:
                 make_stage(get_stage(name), params, source=args.params)
             print(f"{args.params}: ok")
+            return 0
+        if args.command == "export":
+            from pipeline.export import export
+
+            shards = Path(args.shards or (params.get("shard") or {}).get("out_dir", "shards"))
+            if not any(shards.glob("*-of-*.parquet")):
+                print(f"error: no shards in {shards} (run the pipeline first: make repro)", file=sys.stderr)
+                return 1
+            counts = export(shards, Path(args.out), args.format, args.split)
+            print(f"export {args.format}: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items())) + f" -> {args.out}")
             return 0
         if args.command == "stages":
             for name in ORDER:

@@ -185,3 +185,85 @@ def test_every_stage_runs_alone_on_a_few_samples(run_a, stage, capsys):
     if stage not in ("shard", "report"):
         store_dir = run_a / "data" / "_debug" / stage
         assert sum(json.loads(p.read_text())["n_in"] for p in store_dir.glob("chunk-*.json")) == 3
+
+
+def _gr_convnet_corners(row):
+    """Corners, as (x, y), of the rectangle the reference loaders build from an exported row
+    (T~, x, y, w, h, theta_deg): Grasp(center=[y, x], angle=-radians(theta), length=w, width=h).as_gr,
+    whose points are [row, col] = center + (+-length/2)(sin a, -cos a) + (+-width/2)(-cos a, -sin a)."""
+    _, x, y, w, h, th = row
+    a = -np.radians(th)
+    xo, yo = np.cos(a), np.sin(a)
+    y1, x1 = y + w / 2 * yo, x - w / 2 * xo
+    y2, x2 = y - w / 2 * yo, x + w / 2 * xo
+    pts = [(y1 - h / 2 * xo, x1 - h / 2 * yo), (y2 - h / 2 * xo, x2 - h / 2 * yo),
+           (y2 + h / 2 * xo, x2 + h / 2 * yo), (y1 + h / 2 * xo, x1 + h / 2 * yo)]
+    return np.array([(c, r) for r, c in pts])
+
+
+def test_export_grasp_anything_reads_back_as_the_reference_loader_would(run_a, tmp_path):
+    import pickle
+    import re
+
+    import torch
+
+    from stages.filter import grasp_corners
+
+    out = tmp_path / "ga"
+    assert main(["--params", str(run_a / "params.yaml"), "export", "grasp-anything", "--out", str(out)]) == 0
+    seen = pickle.loads((out / "split" / "grasp-anything" / "seen.obj").read_bytes())
+    unseen = pickle.loads((out / "split" / "grasp-anything" / "unseen.obj").read_bytes())
+    assert seen and unseen and not set(seen) & set(unseen)
+    rows = {r["id"]: r for p in (run_a / "shards").glob("*.parquet") for r in pq.read_table(p).to_pylist()}
+    files = sorted((out / "grasp_label_positive").glob("*.pt"))
+    assert {f.stem for f in files} == set(seen) | set(unseen)
+    for f in files:
+        image = Path(re.sub(r"_\d{1}\.pt", ".jpg", str(f)).replace("grasp_label_positive", "image"))
+        assert image.exists()
+        sid, i = f.stem.rsplit("_", 1)
+        row = rows[sid]
+        assert (f.stem in seen) == (row["split"] == "base")
+        t = torch.load(f)  # plain tensors load with weights_only (the default)
+        assert t.dtype == torch.float32 and t.ndim == 2 and t.shape[1] == 6
+        assert (t[:, 0] > 0).all() and (t[1:, 0] <= t[:-1, 0]).all()
+        obj = row["objects"][int(i)]
+        mine = [g for g in row["grasps"] if g["object_index"] == obj["object_index"] and g["positive"]]
+        assert len(mine) == len(t)
+        desc, names = pickle.loads((out / "scene_description" / f"{sid}.pkl").read_bytes())
+        assert desc == row["description"] and names[int(i)] == obj["name"]
+        mask = np.load(out / "mask" / f"{f.stem}.npy")
+        assert mask.dtype == np.uint8 and (mask == decode_mask(obj["mask"])).all()
+        # the loader's rectangle has the same corners as ours (theta convention survives the export)
+        ours = grasp_corners(np.array([[g["cx"], g["cy"], g["w"], g["h"], g["theta"]] for g in mine]))
+        by_t = np.argsort([-g["torque"] for g in mine], kind="stable")
+        for k, rowk in enumerate(t.double().numpy()):
+            theirs = _gr_convnet_corners(rowk)
+            mine_k = ours[by_t[k]]
+            dist = np.abs(theirs[:, None, :] - mine_k[None, :, :]).max(-1)
+            assert dist.min(1).max() < 1e-3  # same four points, in some order
+
+
+def test_export_grasp_anything_pp_and_jacquard(run_a, tmp_path):
+    import pickle
+
+    out = tmp_path / "gapp"
+    assert main(["--params", str(run_a / "params.yaml"), "export", "grasp-anything-pp", "--out", str(out)]) == 0
+    stems = {p.stem for p in (out / "grasp_instructions").glob("*.pkl")}
+    assert stems and stems == {p.stem for p in (out / "grasp_label_positive").glob("*.pt")}
+    assert stems == {p.stem for p in (out / "part_mask").glob("*.npy")}
+    split = set(pickle.loads((out / "split" / "grasp-anything-pp" / "seen.obj").read_bytes())) | set(
+        pickle.loads((out / "split" / "grasp-anything-pp" / "unseen.obj").read_bytes()))
+    assert split == stems
+    some = sorted(stems)[0]
+    text = pickle.loads((out / "grasp_instructions" / f"{some}.pkl").read_bytes())
+    assert isinstance(text, str) and text
+
+    jq = tmp_path / "jq"
+    assert main(["--params", str(run_a / "params.yaml"), "export", "jacquard", "--out", str(jq)]) == 0
+    grasp_files = sorted(jq.glob("*/*_grasps.txt"))
+    assert grasp_files
+    for f in grasp_files[:5]:
+        lines = f.read_text().splitlines()
+        assert lines and all(len(line.split(";")) == 5 for line in lines)
+        assert Path(str(f).replace("grasps.txt", "RGB.png")).exists()
+        assert Path(str(f).replace("grasps.txt", "mask.png")).exists()
