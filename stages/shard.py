@@ -230,7 +230,8 @@ class ShardStage(Stage):
         n_out = sum(counts.values())
         if n_in != n_out + len(sample_rejects):
             raise AccountingError(f"shard: {n_in} in != {n_out} out + {len(sample_rejects)} rejected")
-        write_card(out / "README.md", counts, files, self.config, self.run.seed)
+        categories = json.loads((data_dir / "split" / "categories.json").read_text())["categories"]
+        write_card(out / "README.md", counts, files, self.config, self.run.seed, categories)
         manifest = {
             "stage": self.name, "chunk": 0, "fingerprint": fp, "n_in": n_in, "n_out": n_out,
             "n_rejected": len(sample_rejects), "files": files, "counts": counts,
@@ -257,7 +258,8 @@ def _shard_field_docs() -> str:
     return m.group(0).strip() if m else ""
 
 
-def write_card(path: Path, counts: dict[str, int], files: list[str], config: ShardConfig, seed: int) -> None:
+def write_card(path: Path, counts: dict[str, int], files: list[str], config: ShardConfig, seed: int,
+               categories: list[dict]) -> None:
     """The dataset card: YAML ``configs`` block, counts, how each field decodes, provenance, licence."""
     data_files = "\n".join(f"  - split: {s}\n    path: \"{s}-*.parquet\"" for s in SPLITS if counts.get(s))
     lines = [
@@ -288,13 +290,21 @@ def write_card(path: Path, counts: dict[str, int], files: list[str], config: Sha
         "Base categories are the 70% most frequent LVIS categories among this dataset's objects, new the",
         "rest. An image is `base` iff all its objects are of base categories; any new-category object makes",
         "it `new`, so no new-category object appears in a base image and no image is in both splits.",
-        "The category table is `data/split/categories.json`.",
+        "",
+        "| side | categories (LVIS v1 name: objects) |",
+        "|---|---|",
+    ]
+    for side in SPLITS:
+        cats = [f"{c['category']}: {c['objects']}" for c in categories if c["side"] == side]
+        lines.append(f"| {side} ({len(cats)}) | {', '.join(cats) or '-'} |")
+    lines += [
         "",
         "## Loading",
         "",
         "```python",
         "import datasets",
-        "ds = datasets.load_dataset(\"parquet\", data_dir=\"shards\")   # or datasets.load_dataset(\"shards\")",
+        "ds = datasets.load_dataset(\"shards\")                       # splits base / new (this card's configs)",
+        "ds = datasets.load_dataset(\"parquet\", data_dir=\"shards\")   # all rows as one table with a split column",
         "import pandas as pd",
         "df = pd.read_parquet(\"shards/base-00000-of-00001.parquet\")",
         "```",
