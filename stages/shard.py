@@ -27,7 +27,8 @@ from pipeline.config import require, to_dict
 from pipeline.runner import AccountingError, MissingInputError, Reject, RunSummary, Selection, Stage, progress_bar
 from pipeline.store import ChunkStore, code_version, fingerprint, write_json, write_parquet
 
-SOURCES = ("split", "dedup", "render", "ground", "filter")
+SOURCES = ("split", "dedup", "render", "ground", "grasp", "filter")
+READ_COLUMNS = {"grasp": ["id", "backend", "model"]}  # the candidates themselves come scored from filter
 SHARD_RE = re.compile(r"^(?P<split>[a-z]+)-(?P<i>\d{5})-of-(?P<n>\d{5})\.parquet$")
 SPLITS = ("base", "new")
 
@@ -193,8 +194,8 @@ class ShardStage(Stage):
         total = sum(stores["split"].manifest(k)["n_out"] for k in chunks)
         bar = progress_bar(total, self.name, enabled=progress)
         for k in chunks:
-            tables = {s: {r["id"]: r for r in stores[s].read(k).to_pylist()} for s in SOURCES if s != "split"}
-            grasp_meta = {r["id"]: r for r in ChunkStore(data_dir / "grasp").read(k, ["id", "backend", "model"]).to_pylist()}
+            tables = {s: {r["id"]: r for r in stores[s].read(k, READ_COLUMNS.get(s)).to_pylist()}
+                      for s in SOURCES if s != "split"}
             for split_row in stores["split"].read(k).to_pylist():
                 sid = split_row["id"]
                 if selection.ids is not None and sid not in selection.ids:
@@ -204,8 +205,8 @@ class ShardStage(Stage):
                         break
                     remaining -= 1
                 n_in += 1
-                filt = {**tables["filter"][sid], "grasp_backend": grasp_meta[sid]["backend"],
-                        "grasp_model": grasp_meta[sid]["model"]}
+                filt = {**tables["filter"][sid], "grasp_backend": tables["grasp"][sid]["backend"],
+                        "grasp_model": tables["grasp"][sid]["model"]}
                 row, dropped = build_sample(tables["dedup"][sid], tables["render"][sid], tables["ground"][sid], filt,
                                             split_row, self.run.seed, version)
                 rejects += [Reject(sid, r, d, item=item) for item, r, d in dropped]

@@ -34,7 +34,7 @@ def test_cmd_params_and_deps_match_the_stage_declarations():
 def test_shard_and_report_depend_on_every_stage_output():
     from stages.shard import SOURCES
 
-    assert {f"data/{s}" for s in SOURCES} | {"data/grasp"} <= set(DVC["shard"]["deps"])
+    assert {f"data/{s}" for s in SOURCES} <= set(DVC["shard"]["deps"])
     assert {f"data/{s}" for s in ORDER if s not in ("shard", "report")} | {"data/shard"} <= set(DVC["report"]["deps"])
 
 
