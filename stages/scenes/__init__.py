@@ -30,8 +30,6 @@ class ScenesConfig:
     min_objects: int = 2
     max_objects: int = 5
     extra_part_instruction: float = 0.5  # chance of a part-level instruction for a part other than the first
-    catalog: str | None = None  # path of an object catalog (default prompts/catalog.yaml)
-    templates: str | None = None  # path of the text templates (default prompts/templates.yaml)
 
     def __post_init__(self) -> None:
         require(1 <= self.num_scenes <= 100_000_000, "num_scenes", f"must be in [1, 1e8], got {self.num_scenes}")

@@ -89,8 +89,8 @@ class TemplateBackend:
 
     @classmethod
     def from_config(cls, config) -> "TemplateBackend":
-        catalog = load_catalog(config.catalog) if config.catalog else load_catalog()
-        templates = Templates.load(config.templates or DEFAULT_TEMPLATES)
+        catalog = load_catalog()  # the catalog in prompts/, which render and split read as well
+        templates = Templates.load(DEFAULT_TEMPLATES)
         return cls(catalog, templates, config.min_objects, config.max_objects, config.extra_part_instruction)
 
     # -------------------------------------------------------------------------------------------------
