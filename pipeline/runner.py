@@ -111,7 +111,8 @@ class Stage:
         raise NotImplementedError
 
     def prepare(self, read_all: Callable[..., Iterator[pa.Table]]) -> None:
-        """For ``needs_all_inputs`` stages: see all input chunks before processing any.
+        """For ``needs_all_inputs`` stages: see all input chunks before processing any (called before
+        :meth:`setup`; call :meth:`ensure_setup` here if the models are needed already).
 
         ``read_all(columns=None, other=None)`` yields, chunk by chunk, the upstream tables or those of
         stage ``other`` (one of ``reads``) for the same chunks."""
@@ -204,10 +205,6 @@ def make_stage(stage_cls: type[Stage], params: dict, backend: str | None = None,
     return stage_cls(config, run)
 
 
-def _empty_rejects() -> pa.Table:
-    return schemas.REJECTS.empty_table()
-
-
 def _to_table(rows: list[dict], schema: pa.Schema, stage: str) -> pa.Table:
     names = set(schema.names)
     for row in rows:
@@ -271,8 +268,7 @@ def run_stage(
             for k, _, _ in inputs:
                 yield src.read(k, columns)
 
-        stage.ensure_setup()
-        stage.prepare(read_all)
+        stage.prepare(read_all)  # before setup: what it learns (e.g. idf weights) may shape the setup
 
     remaining = selection.limit
     total = None

@@ -186,9 +186,6 @@ class DedupStage(Stage):
 
     def prepare(self, read_all) -> None:
         self._idf_sents = [d for t in read_all(["description"]) for d in t.column("description").to_pylist()]
-        if self._ready:
-            self.bert = BertScore(self.config, self._idf_sents)
-            self._cache.clear()
 
     def _encoded(self, sid: str, text: str) -> Encoded:
         if sid not in self._cache:

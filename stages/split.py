@@ -114,6 +114,7 @@ class SplitStage(Stage):
         return [(o["object_index"], scene["objects"][o["object_index"]]) for o in ground["objects"]]
 
     def prepare(self, read_all) -> None:
+        self.ensure_setup()
         counts: Counter = Counter()
         for up, scenes, ground in zip(read_all(["id"]), read_all(["id", "objects"], "dedup"),
                                       read_all(["id", "objects"], "ground")):

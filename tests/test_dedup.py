@@ -82,3 +82,18 @@ def test_real_bertscore_minilm_on_planted_near_duplicates():
     d = deduplicate([("a", a), ("b", near), ("c", other)], [], score, 0.85)
     assert [x.kept for x in d] == [True, False, True]
     assert d[1].nearest_id == "a" and d[1].score == pytest.approx(f[1])
+
+
+@pytest.mark.slow
+def test_idf_weighting_reads_every_scene_first(tmp_path):
+    from pipeline.config import RunParams
+    from pipeline.runner import run_stage
+    from stages.dedup import DedupStage
+    from stages.scenes import ScenesConfig, ScenesStage
+
+    run = RunParams(seed=2, chunk_size=4)
+    run_stage(ScenesStage(ScenesConfig(num_scenes=8), run), tmp_path, progress=False)
+    stage = DedupStage(DedupConfig(idf=True), run)
+    s = run_stage(stage, tmp_path, progress=False)
+    assert s.n_in == 8 and len(stage._idf_sents) == 8
+    assert stage.bert.scorer.idf and len(stage.bert.idf_dict) > 10  # weights over the corpus' word pieces
