@@ -4,56 +4,56 @@
 # `cache: false` (they are reproducible intermediates; caching them would double the disk they take).
 stages:
   scenes:
-    cmd: python -m pipeline run scenes --no-progress
+    cmd: python -m pipeline run scenes
     deps: [pipeline, schemas, stages/__init__.py, stages/scenes, prompts/catalog.yaml, prompts/materials.yaml, prompts/templates.yaml, prompts/lvis_v1_categories.tsv]
     params: [seed, chunk_size, scenes]
     outs:
       - data/scenes: {persist: true, cache: false}
   dedup:
-    cmd: python -m pipeline run dedup --no-progress
+    cmd: python -m pipeline run dedup
     deps: [pipeline, schemas, stages/__init__.py, stages/dedup.py, data/scenes]
     params: [seed, chunk_size, dedup]
     outs:
       - data/dedup: {persist: true, cache: false}
   render:
-    cmd: python -m pipeline run render --no-progress
+    cmd: python -m pipeline run render
     deps: [pipeline, schemas, stages/__init__.py, stages/render, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/dedup]
     params: [seed, chunk_size, render]
     outs:
       - data/render: {persist: true, cache: false}
   ground:
-    cmd: python -m pipeline run ground --no-progress
+    cmd: python -m pipeline run ground
     deps: [pipeline, schemas, stages/__init__.py, stages/ground, data/render, data/dedup]
     params: [seed, chunk_size, ground]
     outs:
       - data/ground: {persist: true, cache: false}
   grasp:
-    cmd: python -m pipeline run grasp --no-progress
+    cmd: python -m pipeline run grasp
     deps: [pipeline, schemas, stages/__init__.py, stages/grasp, data/ground]
     params: [seed, chunk_size, grasp]
     outs:
       - data/grasp: {persist: true, cache: false}
   filter:
-    cmd: python -m pipeline run filter --no-progress
+    cmd: python -m pipeline run filter
     deps: [pipeline, schemas, stages/__init__.py, stages/filter, data/grasp, data/ground]
     params: [seed, chunk_size, filter]
     outs:
       - data/filter: {persist: true, cache: false}
   split:
-    cmd: python -m pipeline run split --no-progress
+    cmd: python -m pipeline run split
     deps: [pipeline, schemas, stages/__init__.py, stages/split.py, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/filter, data/dedup, data/ground]
     params: [seed, chunk_size, split]
     outs:
       - data/split: {persist: true, cache: false}
   shard:
-    cmd: python -m pipeline run shard --no-progress
+    cmd: python -m pipeline run shard
     deps: [pipeline, schemas, stages/__init__.py, stages/shard.py, schemas/README.md, data/split, data/dedup, data/render, data/ground, data/grasp, data/filter]
     params: [seed, chunk_size, shard]
     outs:
       - shards
       - data/shard: {persist: true, cache: false}
   report:
-    cmd: python -m pipeline run report --no-progress
+    cmd: python -m pipeline run report
     deps: [pipeline, schemas, stages/__init__.py, stages/report.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard]
     params: [seed, chunk_size, report]
     metrics:
