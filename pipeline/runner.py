@@ -215,6 +215,13 @@ def _to_table(rows: list[dict], schema: pa.Schema, stage: str) -> pa.Table:
     return pa.Table.from_pylist(rows, schema=schema)
 
 
+def debug_root(data_dir: Path) -> Path:
+    """Where debug runs (``--limit``/``--ids``) write: ``<data>/_debug``, or ``<data>`` itself when it is
+    already a debug root, so ``--data data/_debug`` chains debug runs stage after stage."""
+    data_dir = Path(data_dir)
+    return data_dir if data_dir.name == "_debug" else data_dir / "_debug"
+
+
 def run_stage(
     stage: Stage,
     data_dir: Path = Path("data"),
@@ -227,7 +234,7 @@ def run_stage(
     selection = selection or Selection()
     data_dir = Path(data_dir)
     if out_dir is None:
-        out_dir = data_dir / ("_debug" if selection.active else "") / stage.name
+        out_dir = debug_root(data_dir) / stage.name if selection.active else data_dir / stage.name
     out_dir = Path(out_dir)
     store = ChunkStore(out_dir)
     summary = RunSummary(stage.name, out_dir)
@@ -245,9 +252,12 @@ def run_stage(
         up = ChunkStore(data_dir / stage.upstream)
         chunks = up.chunks()
         if not chunks:
+            hint = ""
+            if ChunkStore(debug_root(data_dir) / stage.upstream).chunks() and data_dir != debug_root(data_dir):
+                hint = f"; to chain debug runs, read them with --data {debug_root(data_dir)}"
             raise MissingInputError(
                 f"{stage.name}: no input in {up.root} — run the '{stage.upstream}' stage first "
-                f"(python -m pipeline run {stage.upstream}, or dvc repro -s {stage.upstream})"
+                f"(python -m pipeline run {stage.upstream}, or dvc repro -s {stage.upstream}){hint}"
             )
         for k in chunks:
             fps = {stage.upstream: up.manifest(k)["fingerprint"]}

@@ -24,7 +24,8 @@ import pyarrow as pa
 
 import schemas
 from pipeline.config import require, to_dict
-from pipeline.runner import AccountingError, MissingInputError, Reject, RunSummary, Selection, Stage, progress_bar
+from pipeline.runner import (AccountingError, MissingInputError, Reject, RunSummary, Selection, Stage, debug_root,
+                             progress_bar)
 from pipeline.store import ChunkStore, code_version, fingerprint, write_json, write_parquet
 
 SOURCES = ("split", "dedup", "render", "ground", "grasp", "filter")
@@ -164,8 +165,9 @@ class ShardStage(Stage):
     def run_sink(self, data_dir: Path, out_dir: Path | None, selection: Selection, progress: bool = True) -> RunSummary:
         t0 = time.perf_counter()
         data_dir = Path(data_dir)
-        out = Path(out_dir or (Path(self.config.out_dir) if not selection.active else data_dir / "_debug" / "shards"))
-        ledger = ChunkStore(data_dir / ("_debug/shard" if selection.active else "shard"))
+        debug = debug_root(data_dir)
+        out = Path(out_dir or (Path(self.config.out_dir) if not selection.active else debug / "shards"))
+        ledger = ChunkStore(debug / "shard" if selection.active else data_dir / "shard")
         summary = RunSummary(self.name, out)
         stores = {s: ChunkStore(data_dir / s) for s in SOURCES}
         chunks = stores["split"].chunks()

@@ -148,3 +148,14 @@ def test_debug_selection_writes_elsewhere(tmp_path):
     wanted = frozenset({sample_id(1, 2), sample_id(1, 7)})
     s = _run(Double, DoubleCfg(), tmp_path, selection=Selection(ids=wanted))
     assert (s.n_in, s.n_out, s.n_rejected) == (2, 1, 1)
+
+
+def test_debug_runs_chain_through_the_debug_root(tmp_path):
+    from pipeline.runner import MissingInputError
+
+    s = _run(Src, SrcCfg(10), tmp_path, selection=Selection(limit=5))
+    assert s.out_dir == tmp_path / "_debug" / "src"
+    with pytest.raises(MissingInputError, match="--data .*_debug"):
+        _run(Double, DoubleCfg(), tmp_path, selection=Selection(limit=2))
+    d = _run(Double, DoubleCfg(), tmp_path / "_debug", selection=Selection(limit=2))
+    assert d.out_dir == tmp_path / "_debug" / "double" and d.n_in == 2
