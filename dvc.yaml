@@ -1,4 +1,5 @@
-# The pipeline DAG. Each stage runs `python -m pipeline run <stage>`, reads only the params keys listed,
+# The pipeline DAG. Each stage runs `python -m pipeline run <stage>`, reads only the params keys listed
+# (its section and the globals it declares in `globals_read`),
 # and depends on the code it imports (tests/test_dvc.py checks this file against the stage classes).
 # Chunk directories are `persist: true` (the stages resume by chunk fingerprint themselves) and
 # `cache: false` (they are reproducible intermediates; caching them would double the disk they take).
@@ -12,50 +13,50 @@ stages:
   dedup:
     cmd: python -m pipeline run dedup
     deps: [pipeline, schemas, stages/__init__.py, stages/dedup.py, data/scenes]
-    params: [seed, chunk_size, dedup]
+    params: [dedup]
     outs:
       - data/dedup: {persist: true, cache: false}
   render:
     cmd: python -m pipeline run render
     deps: [pipeline, schemas, stages/__init__.py, stages/render, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/dedup]
-    params: [seed, chunk_size, render]
+    params: [seed, render]
     outs:
       - data/render: {persist: true, cache: false}
   ground:
     cmd: python -m pipeline run ground
     deps: [pipeline, schemas, stages/__init__.py, stages/ground, data/render, data/dedup]
-    params: [seed, chunk_size, ground]
+    params: [ground]
     outs:
       - data/ground: {persist: true, cache: false}
   grasp:
     cmd: python -m pipeline run grasp
     deps: [pipeline, schemas, stages/__init__.py, stages/grasp, data/ground]
-    params: [seed, chunk_size, grasp]
+    params: [seed, grasp]
     outs:
       - data/grasp: {persist: true, cache: false}
   filter:
     cmd: python -m pipeline run filter
     deps: [pipeline, schemas, stages/__init__.py, stages/filter, data/grasp, data/ground]
-    params: [seed, chunk_size, filter]
+    params: [filter]
     outs:
       - data/filter: {persist: true, cache: false}
   split:
     cmd: python -m pipeline run split
     deps: [pipeline, schemas, stages/__init__.py, stages/split.py, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/filter, data/dedup, data/ground]
-    params: [seed, chunk_size, split]
+    params: [split]
     outs:
       - data/split: {persist: true, cache: false}
   shard:
     cmd: python -m pipeline run shard
     deps: [pipeline, schemas, stages/__init__.py, stages/shard.py, schemas/README.md, data/split, data/dedup, data/render, data/ground, data/grasp, data/filter]
-    params: [seed, chunk_size, shard]
+    params: [seed, shard]
     outs:
       - shards
       - data/shard: {persist: true, cache: false}
   report:
     cmd: python -m pipeline run report
     deps: [pipeline, schemas, stages/__init__.py, stages/report.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard]
-    params: [seed, chunk_size, report]
+    params: [report]
     metrics:
       - metrics.json: {cache: false}
     outs:

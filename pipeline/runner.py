@@ -65,6 +65,7 @@ class ChunkContext:
     chunk: int
     run: RunParams
     lookups: dict[str, dict[str, dict]] = field(default_factory=dict)
+    uses_seed: bool = True  # False for stages that do not declare "seed" in ``globals_read``
     earlier: list[int] = field(default_factory=list)  # chained stages: this stage's chunks before this one
     read_own: Callable[[int], list[dict]] = lambda k: []  # chained stages: the output rows of chunk k
 
@@ -74,6 +75,9 @@ class ChunkContext:
 
     def rng(self, sample_id: str, *extra: object):
         """The generator for this (run seed, sample, stage[, extra])."""
+        if not self.uses_seed:
+            raise RuntimeError(f"{self.stage}: draws random numbers but does not list 'seed' in globals_read "
+                               "(so dvc.yaml would not rerun it when the seed changes)")
         return ids_mod.rng_for(self.run.seed, sample_id, self.stage, *extra)
 
     def lookup(self, stage: str, sample_id: str) -> dict:
@@ -89,6 +93,7 @@ class Stage:
     name: ClassVar[str]
     upstream: ClassVar[str | None] = None
     reads: ClassVar[tuple[str, ...]] = ()
+    globals_read: ClassVar[tuple[str, ...]] = ()  # which of seed / chunk_size the stage reads (dvc.yaml params)
     chained: ClassVar[bool] = False
     needs_all_inputs: bool = False  # may be a property that depends on the config
     config_cls: ClassVar[type]
@@ -129,13 +134,12 @@ class Stage:
         return getattr(self.config, "backend", None)
 
     def identity(self) -> dict[str, Any]:
-        """What besides the inputs decides this stage's output: code, config, seed."""
+        """What besides the inputs decides this stage's output: code, config, the globals it reads."""
         return {
             "stage": self.name,
             "code": code_version(CORE_CODE + self.code),
             "config": to_dict(self.config),
-            "seed": self.run.seed,
-            "chunk_size": self.run.chunk_size,
+            "globals": {k: getattr(self.run, k) for k in self.globals_read},
         }
 
     def ensure_setup(self) -> None:
@@ -311,7 +315,7 @@ def run_stage(
             rows = rows[:remaining]
             remaining -= len(rows)
         stage.ensure_setup()
-        ctx = ChunkContext(stage.name, k, stage.run)
+        ctx = ChunkContext(stage.name, k, stage.run, uses_seed="seed" in stage.globals_read)
         for other in stage.reads:
             ctx.lookups[other] = {r["id"]: r for r in ChunkStore(data_dir / other).read(k).to_pylist()}
         if stage.chained:

@@ -156,6 +156,7 @@ class ShardWriter:
 
 class ShardStage(Stage):
     name = "shard"
+    globals_read = ("seed",)
     upstream = "split"
     config_cls = ShardConfig
     schema = schemas.SHARD

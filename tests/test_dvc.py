@@ -19,7 +19,7 @@ def test_cmd_params_and_deps_match_the_stage_declarations():
     for name in ORDER:
         cls, entry = get_stage(name), DVC[name]
         assert entry["cmd"] == f"python -m pipeline run {name}", name
-        assert entry["params"] == ["seed", "chunk_size", name], name
+        assert entry["params"] == [*cls.globals_read, name], name
         deps = set(entry["deps"])
         code = set(CORE_CODE) | set(cls.code) | {"stages/__init__.py", f"stages/{name}" if (ROOT / "stages" / name).is_dir() else f"stages/{name}.py"}
         assert code <= deps, f"{name}: code deps missing from dvc.yaml: {sorted(code - deps)}"

@@ -21,6 +21,7 @@ class SrcCfg:
 
 class Src(Stage):
     name = "src"
+    globals_read = ("seed", "chunk_size")
     config_cls = SrcCfg
     schema = SCHEMA
 
@@ -159,3 +160,14 @@ def test_debug_runs_chain_through_the_debug_root(tmp_path):
         _run(Double, DoubleCfg(), tmp_path, selection=Selection(limit=2))
     d = _run(Double, DoubleCfg(), tmp_path / "_debug", selection=Selection(limit=2))
     assert d.out_dir == tmp_path / "_debug" / "double" and d.n_in == 2
+
+
+def test_a_stage_that_draws_randomness_must_declare_the_seed(tmp_path):
+    class Sneaky(Double):
+        def process(self, rows, ctx):
+            ctx.rng(rows[0]["id"])
+            yield from super().process(rows, ctx)
+
+    _run(Src, SrcCfg(3), tmp_path)
+    with pytest.raises(RuntimeError, match="does not list 'seed' in globals_read"):
+        _run(Sneaky, DoubleCfg(), tmp_path)

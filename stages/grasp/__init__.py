@@ -55,6 +55,7 @@ def _antipodal(config: GraspConfig):
 
 class GraspStage(Stage):
     name = "grasp"
+    globals_read = ("seed",)
     upstream = "ground"
     config_cls = GraspConfig
     schema = schemas.GRASP

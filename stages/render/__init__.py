@@ -69,6 +69,7 @@ def _procedural(config: RenderConfig):
 
 class RenderStage(Stage):
     name = "render"
+    globals_read = ("seed",)
     upstream = "dedup"
     config_cls = RenderConfig
     schema = schemas.RENDER

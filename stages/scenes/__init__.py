@@ -97,6 +97,7 @@ def validate_scene(scene: dict[str, Any]) -> str | None:
 
 class ScenesStage(Stage):
     name = "scenes"
+    globals_read = ("seed", "chunk_size")
     upstream = None
     config_cls = ScenesConfig
     schema = schemas.SCENES
