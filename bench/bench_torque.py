@@ -2,7 +2,7 @@
 
 Usage (from the repository root)::
 
-    OMP_NUM_THREADS=1 python bench/bench_torque.py [--grasps N] [--repeat K] [--seed S]
+    OMP_NUM_THREADS=1 python bench/bench_torque.py [--grasps N] [--repeat K] [--seed S] [--parts G]
 
 Builds a few realistic 416 x 416 object masks (ellipses, rotated rectangles,
 irregular blobs), draws ``N`` grasps around each (through-centroid grasps,
@@ -11,9 +11,20 @@ that both implementations agree (max abs / max rel difference, and the
 positive-label agreement), and prints grasps/s of each and the speed-up ratio
 measured side by side in the same run.  Both timings are of the full call
 ``f(mask, grasps)`` (each computes its own hull); the hull computation of the
-vectorised path is also timed on its own.  Timings are the best of ``K``
-repeats for the vectorised path; the reference loop runs once per mask (it is
-slow) unless ``--ref-repeat`` says otherwise.
+vectorised path (row extremes, shapely hull, per-edge arrays; the per-hull
+tables of the large-N kernel are built on first use and not included) is also
+timed on its own.  Timings are the best of ``K`` repeats for the vectorised
+path; the reference loop runs once per mask (it is slow) unless
+``--ref-repeat`` says otherwise.
+
+Two small-batch sections follow.  ``--batch B``: calls of ``B`` grasps on the
+large masks above.  ``--parts G`` (the pipeline's regime): small part masks of
+200-3000 pixels in a 416 x 416 frame (a rotated 10 x 120 bar, a 40 px disc, a
+25 x 60 rounded rectangle, a thin pin, an ellipse, a blob, an L touching the
+border), each scored in ``--part-calls`` calls of ``G`` grasps (mostly across
+the part, antipodal with jitter; some random), every call checked bit for bit
+against the reference; it prints per-call microseconds, grasps/s and the ratio
+of both implementations, measured side by side.
 """
 
 from __future__ import annotations
@@ -98,6 +109,74 @@ def make_grasps(mask: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarra
     return g
 
 
+def make_parts(rng: np.random.Generator) -> list[tuple[str, np.ndarray]]:
+    """Small part masks (200-3000 pixels) inside a 416 x 416 frame, as the pipeline scores them."""
+    parts = []
+
+    def frame():
+        return np.zeros((SIZE, SIZE), np.uint8)
+
+    m = frame()
+    cv2.fillPoly(m, [cv2.boxPoints(((150.0, 220.0), (120.0, 10.0), 28.0)).astype(np.int32)], 1)
+    parts.append(("bar-10x120", m.astype(bool)))
+    m = frame()
+    cv2.circle(m, (300, 120), 20, 1, -1)
+    parts.append(("disc-40", m.astype(bool)))
+    m = frame()  # 25 x 60 rectangle with corners rounded (radius 6), rotated by 35 degrees
+    r = 6
+    cv2.rectangle(m, (60 + r, 300), (84 - r, 359), 1, -1)
+    cv2.rectangle(m, (60, 300 + r), (84, 359 - r), 1, -1)
+    for cx, cy in ((60 + r, 300 + r), (84 - r, 300 + r), (60 + r, 359 - r), (84 - r, 359 - r)):
+        cv2.circle(m, (cx, cy), r, 1, -1)
+    rot = cv2.getRotationMatrix2D((72.0, 330.0), -35.0, 1.0)
+    m = cv2.warpAffine(m, rot, (SIZE, SIZE), flags=cv2.INTER_NEAREST)
+    parts.append(("rrect-25x60", m.astype(bool)))
+    m = frame()
+    cv2.ellipse(m, (230, 330), (30, 14), 62.0, 0, 360, 1, -1)
+    parts.append(("ellipse-60x28", m.astype(bool)))
+    m = frame()
+    cv2.fillPoly(m, [cv2.boxPoints(((380.0, 60.0), (40.0, 6.0), -70.0)).astype(np.int32)], 1)
+    parts.append(("pin-6x40", m.astype(bool)))
+    m = frame()
+    ang = np.sort(rng.uniform(0, 2 * np.pi, 9))
+    rad = rng.uniform(14, 32, ang.size)
+    pts = np.stack([210 + rad * np.cos(ang), 200 + rad * np.sin(ang)], 1).astype(np.int32)
+    cv2.fillPoly(m, [pts], 1)
+    parts.append(("blob", m.astype(bool)))
+    m = frame()  # an L touching the left border
+    cv2.rectangle(m, (0, 20), (30, 44), 1, -1)
+    cv2.rectangle(m, (0, 20), (10, 90), 1, -1)
+    parts.append(("L-border", m.astype(bool)))
+    return parts
+
+
+def part_grasps(mask: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
+    """n grasps on a part: ~80% across it (centre near the main axis with ~1 px jitter, closing
+    direction across the part +- 8 deg, opening 1.1-1.8 x the part's thickness), ~20% random."""
+    ys, xs = np.nonzero(mask)
+    pts = np.stack([xs, ys], 1).astype(float)
+    c = pts.mean(0)
+    evec = np.linalg.eigh(np.cov((pts - c).T))[1]
+    major, minor = evec[:, 1], evec[:, 0]
+    thick = float(np.ptp((pts - c) @ minor)) + 1.0
+    length = float(np.ptp((pts - c) @ major)) + 1.0
+    across = np.degrees(np.arctan2(minor[1], minor[0]))
+    g = np.empty((n, 5))
+    t = rng.uniform(-0.4, 0.4, n) * length
+    g[:, 0] = c[0] + t * major[0] + rng.normal(0, 1.0, n)
+    g[:, 1] = c[1] + t * major[1] + rng.normal(0, 1.0, n)
+    g[:, 2] = thick * rng.uniform(1.1, 1.8, n)
+    g[:, 3] = rng.uniform(5, 20, n)
+    g[:, 4] = across + rng.normal(0, 8, n) + rng.choice([0.0, 180.0], n)
+    k = rng.random(n) < 0.2
+    i = rng.integers(0, xs.size, int(k.sum()))
+    g[k, 0] = xs[i] + rng.uniform(-1, 1, i.size)
+    g[k, 1] = ys[i] + rng.uniform(-1, 1, i.size)
+    g[k, 2] = rng.uniform(3, 1.3 * length, i.size)
+    g[k, 4] = rng.uniform(-180, 180, i.size)
+    return g
+
+
 def best_time(fn, repeat: int) -> float:
     best = float("inf")
     for _ in range(repeat):
@@ -117,7 +196,11 @@ def main(argv=None) -> int:
                     help="grasps per mask timed as one call each (hull recomputed per grasp, as a per-grasp "
                          "function T(mask, grasp) does); 0 skips")
     ap.add_argument("--batch", type=int, default=6,
-                    help="also time both in calls of this many grasps (the pipeline scores ~6 per part); 0 skips")
+                    help="also time both in calls of this many grasps on the large masks; 0 skips")
+    ap.add_argument("--parts", type=int, default=6,
+                    help="also time both on small part masks in calls of this many grasps (the pipeline scores "
+                         "~6 per part); 0 skips")
+    ap.add_argument("--part-calls", type=int, default=20, help="calls (grasp sets) per part mask")
     args = ap.parse_args(argv)
 
     rng = np.random.default_rng(args.seed)
@@ -186,9 +269,43 @@ def main(argv=None) -> int:
         f"positive-label mismatches {label_mismatch}"
     )
     ok = worst_rel <= 1e-6 or worst_abs <= 1e-6
+    if args.parts:
+        ok &= bench_parts(args, rng)
     if not ok:
         print("MISMATCH: implementations disagree beyond 1e-6")
     return 0 if ok else 1
+
+
+def bench_parts(args, rng: np.random.Generator) -> bool:
+    """The small-part section: per-call time of both implementations on part masks."""
+    parts = make_parts(rng)
+    n, k = args.parts, args.part_calls
+    print(f"\nsmall parts: {len(parts)} part masks {SIZE}x{SIZE}, {k} calls of {n} grasps each")
+    print(f"{'part':16s} {'pix':>6s} {'E':>4s} {'ref us/call':>12s} {'vec us/call':>12s} {'ratio':>7s} "
+          f"{'pos':>5s} {'identical':>9s}")
+    t_ref = t_vec = 0.0
+    calls = 0
+    identical = True
+    for name, mask in parts:
+        sets = [part_grasps(mask, n, rng) for _ in range(k)]
+        same = all(
+            np.array_equal(T.torque_surrogate(mask, g), T.torque_surrogate_reference(mask, g)) for g in sets
+        )
+        identical &= same
+        tr = best_time(lambda: [T.torque_surrogate_reference(mask, g) for g in sets], args.ref_repeat)
+        tv = best_time(lambda: [T.torque_surrogate(mask, g) for g in sets], args.repeat)
+        pos = float(np.mean([(T.torque_surrogate(mask, g) > 0).mean() for g in sets]))
+        t_ref += tr
+        t_vec += tv
+        calls += k
+        print(f"{name:16s} {int(mask.sum()):6d} {T._hull_of_mask(mask).n_edges:4d} {tr / k * 1e6:12.1f} "
+              f"{tv / k * 1e6:12.1f} {tr / tv:7.1f} {pos:5.2f} {str(same):>9s}")
+    print(f"parts, calls of {n} grasps: reference {t_ref / calls * 1e6:,.0f} us/call "
+          f"({calls * n / t_ref:,.0f} grasps/s)   vectorised {t_vec / calls * 1e6:,.0f} us/call "
+          f"({calls * n / t_vec:,.0f} grasps/s)   speed-up {t_ref / t_vec:.1f}x   bit-identical: {identical}")
+    if not identical:
+        print("MISMATCH: implementations differ on the part masks")
+    return identical
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 from shapely.geometry import LineString, MultiPoint, Point, Polygon
 
 from stages.filter import torque as T
@@ -299,7 +300,7 @@ def test_vectorised_equals_reference_on_random_masks():
         assert np.array_equal(vec > 0, ref > 0)
         # the numpy path alone (no fallback) is exact on every row it does not flag
         p1, p2 = closing_segments(g)
-        raw, amb = T._torque_hull(h, p1, p2, exact=False)
+        raw, amb = T._torque_hull(h, p1, p2, exact=False, kernel=T._hull_block)
         assert np.all(np.abs(raw - ref)[~amb] <= 1e-9 * np.maximum(1.0, np.abs(ref[~amb])))
         # and so is the independent dense O(N x E) kernel
         dense, amb_d = T._torque_hull(h, p1, p2, exact=False, kernel=T._hull_block_dense)
@@ -549,3 +550,302 @@ def test_contour_variant_on_a_disc_and_a_concave_shape():
     t = torque_surrogate(u, [[50, 40, 70, 5, 0], [50, 30, 10, 5, 0]], boundary="contour")
     assert t[0] > 0  # spans x = 20 .. 79
     assert t[1] < 0  # (45,30)-(55,30) lies in the notch: crosses nothing
+
+
+# --------------------------------------------------------------------------------------------------- #
+# the fast paths: bounding-box crop, LineString hull, lazy tables, small-N dense kernel, lean fallback
+# --------------------------------------------------------------------------------------------------- #
+def _candidates_full_frame(m):
+    """The candidate points read on the whole frame (no bounding-box crop), pruned the same way."""
+    rows = np.flatnonzero(m.any(axis=1))
+    if rows.size == 0:
+        return np.empty((0, 2))
+    sub = m[rows]
+    w = m.shape[1]
+    left = sub.argmax(axis=1)
+    right = (w - 1) - sub[:, ::-1].argmax(axis=1)
+    n = rows.size
+    pts = np.stack([np.concatenate([left, -right]), np.concatenate([rows, rows])]).astype(np.int64)
+    fixed = np.zeros(2 * n, bool)
+    fixed[[0, n - 1, n, 2 * n - 1]] = True
+    pts = T._prune_chains(pts, fixed)
+    return np.column_stack([np.abs(pts[0]), pts[1]]).astype(float)
+
+
+def _crop_test_masks(rng):
+    """Random masks, many touching the image border, with empty rows inside the bounding box, taller
+    than the row window, one pixel wide / high, or filling the frame."""
+    yield np.ones((7, 9), bool)
+    for k in range(160):
+        h, w = (int(v) for v in rng.integers(1, 140, 2))
+        m = np.zeros((h, w), bool)
+        kind = k % 6
+        if kind == 0:
+            m = rng.random((h, w)) < rng.uniform(0.001, 0.4)
+        elif kind == 1:  # a block touching one or more borders
+            r0, c0 = int(rng.integers(0, h)), int(rng.integers(0, w))
+            m[r0 if rng.random() < 0.5 else 0 :, : c0 + 1 if rng.random() < 0.5 else w] = True
+        elif kind == 2:  # two components with empty rows between them
+            m[: max(1, h // 4), rng.integers(0, w)] = True
+            m[-1, : int(rng.integers(1, w + 1))] = True
+        elif kind == 3:
+            m = _random_mask(rng, (120, 140))
+        elif kind == 4:  # one row / one column
+            m[int(rng.integers(0, h)), int(rng.integers(0, w)) :] = True
+            m[:, int(rng.integers(0, w))] |= rng.random(h) < 0.5
+        else:  # tall, thin and slanted, taller than T._ROW_WINDOW
+            h2 = T._ROW_WINDOW + int(rng.integers(1, 80))
+            m = np.zeros((h2, w), bool)
+            cols = np.clip((np.arange(h2) * rng.uniform(0, 0.5)).astype(int), 0, w - 1)
+            m[np.arange(h2), cols] = True
+        yield m
+
+
+def test_crop_candidates_equal_the_full_frame_ones_and_give_shapelys_hull():
+    rng = np.random.default_rng(12)
+    hulls = 0
+    for m in _crop_test_masks(rng):
+        for view in (m, np.asfortranarray(m), m[:, ::-1].copy()[:, ::-1]):
+            cand = T._candidate_points(view)
+            assert np.array_equal(cand, _candidates_full_frame(m))
+        pts = np.argwhere(m)[:, ::-1].astype(float)
+        if len(pts) < 3 or MultiPoint(pts).convex_hull.geom_type != "Polygon":
+            continue
+        full = MultiPoint(pts).convex_hull
+        h = T._hull_of_mask(m)
+        assert np.array_equal(h.ring, np.asarray(full.exterior.coords))
+        assert (h.cx, h.cy) == (full.centroid.x, full.centroid.y)
+        hulls += 1
+    assert hulls > 60
+
+
+def test_linestring_hull_equals_the_multipoint_hull():
+    rng = np.random.default_rng(13)
+    for k in range(200):
+        n = int(rng.integers(3, 60))
+        pts = rng.integers(0, 30, (n, 2)).astype(float) if k % 2 else rng.normal(0, 10, (n, 2))
+        mp = MultiPoint(pts).convex_hull
+        if mp.geom_type != "Polygon":
+            with pytest.raises(ValueError, match="degenerate"):
+                T._candidate_hull(pts)
+            continue
+        ls = T._candidate_hull(pts)
+        assert np.array_equal(np.asarray(ls.exterior.coords), np.asarray(mp.exterior.coords))
+        assert (ls.centroid.x, ls.centroid.y) == (mp.centroid.x, mp.centroid.y)
+
+
+def test_pruning_stops_early_only_with_extra_points():
+    # with _PRUNE_MIN = 0 the pruning runs to the convex envelope; stopping early keeps a superset
+    rng = np.random.default_rng(14)
+    for m in list(_crop_test_masks(rng))[:60]:
+        cand = T._candidate_points(m)
+        old = T._PRUNE_MIN
+        try:
+            T._PRUNE_MIN = 0
+            tight = T._candidate_points(m)
+        finally:
+            T._PRUNE_MIN = old
+        assert {tuple(p) for p in tight} <= {tuple(p) for p in cand}
+
+
+def test_per_hull_tables_are_built_on_first_use():
+    h = T._hull_of_mask(disc_mask(60, 60, 25, (128, 128)))
+    assert "dirs" not in h.__dict__ and "nix" not in h.__dict__
+    assert not h.conflict.any()  # attribute access builds the tables
+    assert "dirs" in h.__dict__ and "nb_nx" in h.__dict__
+    assert h.inner_ok and "_bands" in h.__dict__
+
+
+def test_angle_table_near_bin_edges_matches_searchsorted():
+    rng = np.random.default_rng(15)
+    edges = T._LUT_LO + np.arange(T._ANGLE_BINS + 1) / T._LUT_SCALE
+    offsets = np.array([-2e-9, -1e-9, -5e-10, -1e-12, -1e-15, 0.0, 1e-15, 1e-12, 5e-10, 1e-9, 2e-9])
+    grid = (edges[(edges > -2 * np.pi + 1e-8) & (edges < 2 * np.pi - 1e-8)][:, None] + offsets).ravel()
+    tested = 0
+    for _ in range(200):
+        e = int(rng.integers(3, 150))
+        om = np.sort(rng.uniform(0, 2 * np.pi - 1e-3, e))
+        om = om - om[0] + rng.uniform(-np.pi, np.pi)
+        for j in rng.integers(0, e, 5):  # table angles at (or within 2e-9 of) bin edges
+            om[j] = edges[np.argmin(np.abs(edges - om[j]))] + rng.choice(offsets)
+        om = np.sort(om)
+        if np.any(np.diff(om) < 1e-7) or om[-1] - om[0] >= 2 * np.pi or not -np.pi <= om[0] <= np.pi:
+            continue
+        tab = T._AngleTable(om)
+        near = np.concatenate([om + d for d in offsets] + [om + 2 * np.pi * k for k in (-1, 1)])
+        phi = np.concatenate([grid, near, rng.uniform(-2 * np.pi, 2 * np.pi, 500)])
+        phi = phi[np.abs(phi) <= 2 * np.pi]
+        assert np.array_equal(tab.first_after(phi), np.searchsorted(tab.ext, phi, side="right") % e)
+        tested += 1
+    assert tested > 100
+
+
+def test_far_inside_is_conservative():
+    # a point declared far inside is more than 2e-3 px from every hull edge (so it is no contact)
+    rng = np.random.default_rng(16)
+    for k in range(12):
+        m = _random_mask(rng, (160, 180)) if k % 3 else disc_mask(90, 80, 3 + 10 * k, (160, 180))
+        try:
+            h = T._hull_of_mask(m)
+        except ValueError:
+            continue
+        x0, y0 = h.rx.min(), h.ry.min()
+        x1, y1 = h.rx.max(), h.ry.max()
+        jitter = rng.normal(0, 0.01, (2, 8 * h.n_edges))  # and points next to the vertices
+        px = np.concatenate([rng.uniform(x0 - 2, x1 + 2, 4000), np.repeat(h.ax, 8) + jitter[0]])
+        py = np.concatenate([rng.uniform(y0 - 2, y1 + 2, 4000), np.repeat(h.ay, 8) + jitter[1]])
+        far = h.far_inside(px, py)
+        d = T._geos_point_segment_distance(px[:, None], py[:, None], h.ax, h.ay, h.bx, h.by).min(axis=1)
+        inside = shapely.contains_xy(h.polygon, px, py)
+        assert np.all(inside[far]) and np.all(d[far] > T._INNER_OFFSET - 1e-9)
+        deep = inside & (d > 1.5)
+        if h.inner_ok and deep.sum() > 20:  # and it decides most points well inside
+            assert far[deep].mean() > 0.8
+
+
+def _part_masks():
+    import cv2
+
+    parts = []
+    boxes = (
+        ((150.0, 220.0), (120.0, 10.0), 28.0),
+        ((380.0, 60.0), (40.0, 6.0), -70.0),
+        ((2.0, 200.0), (30, 12), 0),
+    )
+    for box in boxes:  # a 10 x 120 bar, a thin pin, a bar cut by the left border
+        m = np.zeros((416, 416), np.uint8)
+        cv2.fillPoly(m, [cv2.boxPoints(box).astype(np.int32)], 1)
+        parts.append(m.astype(bool))
+    parts.append(disc_mask(300, 120, 20))
+    parts.append(disc_mask(410, 410, 14))  # touching two borders
+    m = np.zeros((416, 416), np.uint8)
+    cv2.ellipse(m, (230, 330), (30, 14), 62.0, 0, 360, 1, -1)
+    parts.append(m.astype(bool))
+    m = np.zeros((416, 416), bool)
+    m[20:45, 0:31] = True
+    m[20:91, 0:11] = True
+    parts.append(m)
+    return parts
+
+
+def _degenerate_grasps(rng, h, n):
+    """Integer grasps on and through hull vertices and along edges (0/45/90 degrees), zero widths."""
+    v = h.ring[:-1]
+    i, j = rng.integers(0, len(v), (2, n))
+    a, b = v[i], v[j]
+    c = np.where(rng.random((n, 1)) < 0.5, (a + b) / 2, a)
+    length = np.hypot(*(b - a).T)
+    ang = np.degrees(np.arctan2(b[:, 1] - a[:, 1], b[:, 0] - a[:, 0]))
+    w = length * rng.choice([0.0, 0.5, 1.0, 1.0, 2.0], n)
+    ang = np.where(rng.random(n) < 0.3, rng.choice([0, 45, 90, -90, 180], n), ang)
+    g = np.column_stack([c, w, np.full(n, 5.0), ang])
+    return np.round(g) if rng.random() < 0.5 else g
+
+
+def _part_grasps(rng, m, n):
+    """Grasps across a part (antipodal, with jitter), as the pipeline scores them; some random."""
+    ys, xs = np.nonzero(m)
+    pts = np.stack([xs, ys], 1).astype(float)
+    c = pts.mean(0)
+    evec = np.linalg.eigh(np.cov((pts - c).T))[1]
+    thick = np.ptp((pts - c) @ evec[:, 0]) + 1
+    length = np.ptp((pts - c) @ evec[:, 1]) + 1
+    t = rng.uniform(-0.4, 0.4, n) * length
+    g = np.column_stack(
+        [
+            c[0] + t * evec[0, 1] + rng.normal(0, 1, n),
+            c[1] + t * evec[1, 1] + rng.normal(0, 1, n),
+            thick * rng.uniform(1.1, 1.8, n),
+            rng.uniform(5, 20, n),
+            np.degrees(np.arctan2(evec[1, 0], evec[0, 0])) + rng.normal(0, 8, n) + rng.choice([0, 180], n),
+        ]
+    )
+    k = rng.random(n) < 0.2
+    g[k, 2] = rng.uniform(3, 1.3 * length, k.sum())
+    g[k, 4] = rng.uniform(-180, 180, k.sum())
+    return g
+
+
+def test_small_batches_take_the_dense_kernel_and_equal_the_reference_bit_for_bit():
+    rng = np.random.default_rng(17)
+    calls = 0
+    for m in _part_masks():
+        h = T._hull_of_mask(m)
+        for n in (1, 2, 6, 6, 6, 20):
+            assert n * h.n_edges <= T._DENSE_WORK  # the dense kernel's regime
+            for g in (_part_grasps(rng, m, n), _random_grasps(rng, m, n), _degenerate_grasps(rng, h, n)):
+                assert np.array_equal(torque_surrogate(m, g), torque_surrogate_reference(m, g))
+                calls += 1
+    assert calls > 100
+
+
+def test_both_kernels_equal_the_reference_on_small_and_large_batches():
+    rng = np.random.default_rng(18)
+    for m in _part_masks()[:4] + [RECT, DIAMOND]:
+        h = T._hull_of_mask(m)
+        g = np.vstack([_random_grasps(rng, m, 150), _degenerate_grasps(rng, h, 100)])
+        ref = torque_surrogate_reference(m, g)
+        p1, p2 = closing_segments(g)
+        for kernel in (T._hull_block, T._hull_block_dense):
+            for sl in (slice(0, 3), slice(0, 40), slice(None)):
+                got = T._torque_hull(T._hull_of_mask(m), p1[sl], p2[sl], kernel=kernel)[0]
+                assert np.array_equal(got, ref[sl])
+
+
+def test_segments_inside_the_inner_polygon_take_the_early_exit():
+    m = disc_mask(200, 200, 80)
+    rng = np.random.default_rng(19)
+    n = 500
+    r = rng.uniform(0, 60, n)
+    a = rng.uniform(0, 2 * np.pi, n)
+    g = np.column_stack([200 + r * np.cos(a), 200 + r * np.sin(a), rng.uniform(0, 30, n), np.full(n, 5.0),
+                         rng.uniform(-180, 180, n)])
+    h = T._hull_of_mask(m)
+    p1, p2 = closing_segments(g)
+    far = h.far_inside(p1[:, 0], p1[:, 1]) & h.far_inside(p2[:, 0], p2[:, 1])
+    assert far.mean() > 0.9
+    q, _, amb = T._hull_block(h, p1, p2)
+    assert np.all(q[far] == -1.0) and not amb[far].any()
+    assert np.array_equal(torque_surrogate(m, g), torque_surrogate_reference(m, g))
+
+
+def test_reference_q_for_few_and_many_rows_equals_the_loop():
+    # _reference_q (the fallback) must give the loop's q for single rows (the scalar distance path),
+    # for batches (the numpy path), and on GEOS's multi-part results at lattice vertices
+    import cv2
+
+    rng = np.random.default_rng(20)
+    m = np.zeros((60, 60), np.uint8)
+    cv2.fillPoly(m, [np.array([[12, 8], [40, 11], [52, 30], [33, 50], [9, 37]], np.int32)], 1)
+    m = m.astype(bool)
+    for mask in (m, RECT, DIAMOND):
+        h = T._hull_of_mask(mask)
+        g = np.vstack([_degenerate_grasps(rng, h, 120), _random_grasps(rng, mask, 60)])
+        p1, p2 = closing_segments(g)
+        ring = list(h.polygon.exterior.coords)
+        edges = [LineString([ring[i], ring[i + 1]]) for i in range(len(ring) - 1)]
+        c = h.polygon.centroid
+        want = np.array([T._reference_one(h.polygon, edges, c, tuple(p1[i]), tuple(p2[i])) for i in range(len(g))])
+        r = T._centroid_R(h, p1, p2)
+        assert np.array_equal(T._reference_q(h, p1, p2) / r, want)
+        for i in range(0, len(g), 7):
+            assert np.array_equal(T._reference_q(h, p1[i : i + 2], p2[i : i + 2]) / r[i : i + 2], want[i : i + 2])
+
+
+def test_clipped_contacts_scalar_and_vector_paths_agree():
+    # ends on hull edges near vertices: few near points take the Python-float path, many the numpy path
+    h = T._hull_of_mask(disc_mask(60, 60, 40, (128, 128)))
+    h.prepare()
+    rng = np.random.default_rng(21)
+    k = rng.integers(0, h.n_edges, 400)
+    lam = np.concatenate([rng.uniform(0, 1e-3, 200), rng.uniform(0, 1, 150), np.zeros(25), np.ones(25)])
+    px = h.ax[k] + lam * h.ex[k]
+    py = h.ay[k] + lam * h.ey[k]
+    e_all, a_all = h.contacts_clipped(px, py, k)
+    for i in range(0, 400, 5):
+        e_one, a_one = h.contacts_clipped(px[i : i + 5], py[i : i + 5], k[i : i + 5])
+        assert np.array_equal(e_one, e_all[i : i + 5]) and np.array_equal(a_one, a_all[i : i + 5])
+    # and both match the brute-force first edge in ring order within 1e-3 px
+    d = T._geos_point_segment_distance(px[:, None], py[:, None], h.ax, h.ay, h.bx, h.by)
+    first = np.where((d < T.CONTACT_TOL).any(axis=1), (d < T.CONTACT_TOL).argmax(axis=1), -1)
+    assert np.array_equal(e_all[~a_all], first[~a_all])

@@ -80,19 +80,35 @@ Implementations
   hull edges in ring order (first hit wins), ``centroid.distance(segment)``.
 * :func:`torque_surrogate` computes the hull once per mask with shapely (so
   hull, ring order and centroid are shapely's own) from a pruned candidate set:
-  the row extremes of the mask reduced to the vertices of their left / right
-  convex envelopes -- a subset containing every hull vertex, hence exactly the
-  same hull; GEOS returns exactly the same ring and centroid (verified on
-  random masks in the tests).  Per grasp, vectorised with numpy, O(log E):
-  support vertices of the segment's line from a table of edge directions, a
-  binary search of the two monotone vertex chains for the crossing edges,
-  Cyrus-Beck parameters clipped to [0, 1], contacts from the crossing edge and
-  its two neighbours (clipped ends) or an inner-parallel-polygon test
-  (unclipped ends), and ``R`` with GEOS's point-to-segment formula replicated
-  operation for operation (bit-identical to shapely's ``distance``; GEOS:
-  ``A == B``: ``|p - A|``; ``r = ((p - A).(B - A)) / len2``; ``r <= 0``:
-  ``|p - A|``; ``r >= 1``: ``|p - B|``; else
-  ``|((A.y - p.y)(B.x - A.x) - (A.x - p.x)(B.y - A.y)) / len2| * sqrt(len2)``).
+  the row extremes of the mask, read on the object's bounding box only (the
+  integer offsets added back: the same points as on the whole frame), reduced
+  towards the vertices of their left / right convex envelopes -- a subset
+  containing every hull vertex, hence exactly the same hull; GEOS returns
+  exactly the same ring and centroid (verified on random masks in the tests),
+  also when given the candidates as one LineString instead of a MultiPoint (its
+  convex hull only sees the coordinates).  Per grasp it uses one of two numpy
+  kernels with the same decision rules and exactness guards:
+
+  - small calls (N x E <= ``_DENSE_WORK``, e.g. the pipeline's ~6 grasps per
+    part): a dense O(N x E) kernel that needs only the per-edge arrays --
+    offsets of all vertices from each segment's line, Cyrus-Beck clipping
+    against every edge, contacts from exact (GEOS-formula) distances of both
+    ends to every edge;
+  - large calls: O(log E) per grasp, with per-hull tables built on first use:
+    support vertices of the segment's line from a table of edge directions, a
+    binary search of the two monotone vertex chains for the crossing edges,
+    Cyrus-Beck parameters clipped to [0, 1], contacts from the crossing edge
+    and its two neighbours (clipped ends) or a test against bands of the inner
+    parallel polygon (unclipped ends; segments with both ends there need no
+    crossing at all: q = -1).
+
+  Both compute ``R`` with GEOS's point-to-segment formula replicated operation
+  for operation (bit-identical to shapely's ``distance``; GEOS: ``A == B``:
+  ``|p - A|``; ``r = ((p - A).(B - A)) / len2``; ``r <= 0``: ``|p - A|``;
+  ``r >= 1``: ``|p - B|``; else
+  ``|((A.y - p.y)(B.x - A.x) - (A.x - p.x)(B.y - A.y)) / len2| * sqrt(len2)``)
+  and the terms with the reference's formula (rule 4), so an unflagged row is
+  bit-identical to the reference.
   Rows where a floating-point decision could differ from GEOS's exact
   predicates -- the line within 1e-6 px of supporting the hull (touching a
   vertex, collinear with an edge), an intersection shorter than 1e-6 px
@@ -102,10 +118,11 @@ Implementations
   for a 45 deg segment through a lattice vertex it returned a MultiLineString
   whose first piece lies outside the hull, and the reference -- like the
   anchor -- uses that result as it is), a sliver hull with non-adjacent edges
-  within 1e-3 px -- are recomputed with the reference routine, so exactness
-  also holds on degenerate integer-coordinate configurations.  For random
-  float grasps this is essentially no row; for integer grasps a fraction of a
-  percent.
+  within 1e-3 px -- are recomputed with the reference rules (GEOS's own
+  intersection, the same distances and terms: :func:`_reference_q`), so
+  exactness also holds on degenerate integer-coordinate configurations.  For
+  random float grasps this is essentially no row; for integer grasps a
+  fraction of a percent.
 * ``boundary="contour"`` is an optional variant on the real mask boundary
   (see :func:`torque_surrogate`); it has no shapely oracle and is never the
   default.
@@ -113,6 +130,7 @@ Implementations
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -145,10 +163,15 @@ _NEAR_TOL = CONTACT_TOL + 1e-6  # [px] line-distance prefilter for exact edge di
 _VERTEX_TOL = 1e-7  # [px] a clipped intersection end this close to a hull vertex (GEOS noding there)
 _INNER_OFFSET = 2e-3  # [px] inner parallel polygon: points inside it are > 1e-3 from every edge
 _ANGLE_BINS = 4096  # bins of the angle lookup tables
-_PRUNE_PASSES = 12  # convexity-pruning passes over the row-extreme candidates
+_PRUNE_PASSES = 12  # convexity-pruning passes over the row-extreme candidates, at most
+_PRUNE_MIN = 64  # ... and only while more candidates than this remain
+_ROW_WINDOW = 96  # rows after the first object row searched first for the last one
 
 _CHUNK = 16384  # grasps per block in the vectorised kernels (bounds memory)
 _DENSE_CHUNK = 1024  # rows per block where an (rows x E) array is formed
+_DENSE_WORK = 4096  # N x E up to which a call takes the dense kernel (no per-hull tables)
+_INNER_MIN = 64  # grasps per block from which the large-N kernel builds and uses the inner-polygon bands
+_BANDS = 256  # at most this many bands of the inner parallel polygon
 
 
 # --------------------------------------------------------------------------- #
@@ -162,7 +185,7 @@ def _as_grasps(grasps) -> np.ndarray:
         raise ValueError(f"grasps must be numeric, shape (N, 5): {exc}") from None
     if g.ndim != 2 or g.shape[1] != 5:
         raise ValueError(f"grasps must have shape (N, 5) as (cx, cy, w, h, theta_deg); got {g.shape}")
-    if not np.all(np.isfinite(g)):
+    if not np.isfinite(g).all():
         raise ValueError("grasps must be finite (found NaN or inf)")
     return g
 
@@ -190,60 +213,110 @@ def _polygon_hull(points: np.ndarray) -> Polygon:
     return hull
 
 
-def _prune_chain(y: np.ndarray, x: np.ndarray, side: int) -> tuple[np.ndarray, np.ndarray]:
-    """Vertices of the convex envelope of a y-sorted chain of lattice points.
+def _candidate_hull(points: np.ndarray) -> Polygon:
+    """:func:`_polygon_hull` of the candidate points, faster: GEOS's convex hull
+    of a LineString through the points instead of a MultiPoint of them (the
+    same coordinate set, hence the same hull, ring and centroid -- GEOS's
+    ConvexHull only sees the coordinates; verified in the tests -- without
+    creating one Point geometry per coordinate)."""
+    if len(points) < 3:
+        return _polygon_hull(points)  # empty or degenerate: the same errors
+    hull = shapely.convex_hull(shapely.linestrings(points))
+    if hull.geom_type != "Polygon" or not hull.area > 0.0:
+        return _polygon_hull(points)
+    return hull
 
-    ``side = -1``: left envelope (smallest x, the chain of row minima);
-    ``side = +1``: right envelope (largest x, the chain of row maxima).
-    A point that lies on or inside the segment joining its two current
-    neighbours is not a vertex of the envelope; all such points are removed at
-    once, and the pass is repeated (at most ``_PRUNE_PASSES`` times; stopping
-    early only leaves extra, harmless points).  Integer coordinates: the
-    orientation tests are exact.
+
+def _prune_chains(pts: np.ndarray, fixed: np.ndarray) -> np.ndarray:
+    """Drop non-vertices of the left convex envelopes of y-sorted lattice chains.
+
+    ``pts``: int64 (2, K), rows ``x`` and ``y``: the chains one after the
+    other, each sorted by increasing ``y``; ``fixed`` marks the first and last
+    point of every chain (never removed, so no point is ever tested against a
+    neighbour from another chain).  A right envelope (the chain of row maxima)
+    is passed with ``x`` negated.  A point that lies on or to the right of the
+    segment joining its two current neighbours is not a vertex of its chain's
+    left envelope; all such points are removed at once, and the pass is
+    repeated while more than ``_PRUNE_MIN`` points remain (at most
+    ``_PRUNE_PASSES`` passes).  Stopping early only leaves extra, harmless
+    points (a few dozen cost GEOS less than another pass).  Integer
+    coordinates: the orientation tests are exact.
     """
     for _ in range(_PRUNE_PASSES):
-        if y.size < 3:
+        if pts.shape[1] <= _PRUNE_MIN:
             break
-        ya, yb, yc = y[:-2], y[1:-1], y[2:]
-        xa, xb, xc = x[:-2], x[1:-1], x[2:]
-        # side * (x_b - interpolated x at y_b) * (y_c - y_a) > 0  <=>  b is a strict vertex
-        keep_mid = side * ((xb - xa) * (yc - ya) - (xc - xa) * (yb - ya)) > 0
+        u = pts[:, 1:] - pts[:, :-1]
+        cross = u[0, :-1] * u[1, 1:]
+        cross -= u[1, :-1] * u[0, 1:]
+        keep_mid = cross < 0  # (b - a) x (c - b) < 0: b is a strict vertex of the left envelope
+        keep_mid |= fixed[1:-1]
         if keep_mid.all():
             break
-        keep = np.ones(y.size, dtype=bool)
-        keep[1:-1] = keep_mid
-        y, x = y[keep], x[keep]
-    return y, x
+        keep = np.concatenate((_TRUE1, keep_mid, _TRUE1))
+        pts, fixed = pts[:, keep], fixed[keep]
+    return pts
+
+
+_TRUE1 = np.ones(1, dtype=bool)
+_TRUE1.setflags(write=False)
 
 
 def _candidate_points(mask: np.ndarray) -> np.ndarray:
     """Object pixels that include every vertex of the mask's convex hull, (K, 2) as (x, y).
 
     Start from the leftmost and rightmost object pixel of every non-empty row
-    (every object pixel lies between two of these on its row), then keep only
-    the vertices of the left envelope of the row minima and of the right
-    envelope of the row maxima (see :func:`_prune_chain`).  A hull vertex that
-    is a row minimum but not a row maximum is extreme in a direction pointing
-    strictly to the left, hence a vertex of the left envelope (and vice
-    versa), so the convex hull of the result is exactly the hull of all object
-    pixels; shapely returns it as exactly the same ring (verified in tests).
+    (every object pixel lies between two of these on its row), then drop
+    points that are not vertices of the left envelope of the row minima or of
+    the right envelope of the row maxima (see :func:`_prune_chains`).  A hull
+    vertex that is a row minimum but not a row maximum is extreme in a
+    direction pointing strictly to the left, hence a vertex of the left
+    envelope (and vice versa), so the convex hull of the result is exactly the
+    hull of all object pixels; shapely returns it as exactly the same ring
+    (verified in tests).  Result: the left chain (increasing y) followed by
+    the right chain.
+
+    The row extremes are read on the object's bounding box only: its first
+    and last rows from the first object pixel in row-major order of the mask
+    and of the mask with its rows reversed (``argmax`` stops there), its
+    columns from the rows in between; the integer offsets are added back, so
+    the points are exactly those read on the whole frame.
     """
-    rows = np.flatnonzero(mask.any(axis=1))
-    if rows.size == 0:
+    h, w = mask.shape
+    if mask.size == 0:
         return np.empty((0, 2), dtype=np.float64)
-    cols = np.flatnonzero(mask[rows[0] : rows[-1] + 1].any(axis=0))
+    r0, c = divmod(int(mask.argmax()), w)
+    if not mask[r0, c]:
+        return np.empty((0, 2), dtype=np.float64)
+    # one past the last object row: the first object pixel of the rows reversed
+    # (for a small object, only the rows of a short window after r0 are copied)
+    r1 = min(h, r0 + _ROW_WINDOW)
+    if mask[r1:].any():
+        r1 = h
+    r1 -= int(np.ascontiguousarray(mask[r0:r1][::-1]).argmax()) // w
+    band = mask[r0:r1]
+    cols = band.any(axis=0).nonzero()[0]
     c0, c1 = int(cols[0]), int(cols[-1]) + 1
-    sub = mask[rows, c0:c1]
-    left = sub.argmax(axis=1) + c0
-    right = (c1 - 1) - sub[:, ::-1].argmax(axis=1)
-    yl, xl = _prune_chain(rows.astype(np.int64), left.astype(np.int64), -1)
-    yr, xr = _prune_chain(rows.astype(np.int64), right.astype(np.int64), +1)
-    pts = np.empty((yl.size + yr.size, 2), dtype=np.float64)
-    pts[: yl.size, 0] = xl
-    pts[: yl.size, 1] = yl
-    pts[yl.size :, 0] = xr
-    pts[yl.size :, 1] = yr
-    return pts
+    sub = band[:, c0:c1]
+    n = r1 - r0
+    left = sub.argmax(axis=1)
+    rows = np.arange(r0, r1, dtype=np.int64)
+    if not sub[np.arange(n), left].all():  # empty rows inside the box
+        keep = sub[np.arange(n), left].nonzero()[0]
+        sub, left, rows, n = sub[keep], left[keep], rows[keep], keep.size
+    pts = np.empty((2, 2 * n), dtype=np.int64)
+    pts[0, :n] = left
+    pts[0, :n] += c0
+    pts[0, n:] = sub[:, ::-1].argmax(axis=1)
+    pts[0, n:] -= c1 - 1  # minus the row maximum
+    pts[1, :n] = rows
+    pts[1, n:] = rows
+    fixed = np.zeros(2 * n, dtype=bool)
+    fixed[[0, n - 1, n, 2 * n - 1]] = True
+    pts = _prune_chains(pts, fixed)
+    out = np.empty((pts.shape[1], 2), dtype=np.float64)
+    np.abs(pts[0], out=out[:, 0])  # columns are >= 0: |x| undoes the negation of the right chain
+    out[:, 1] = pts[1]
+    return out
 
 
 class _AngleTable:
@@ -253,99 +326,168 @@ class _AngleTable:
     in [-pi, pi].  For a query ``phi`` in [-2 pi, 2 pi], :meth:`first_after`
     returns the index ``i`` of the smallest ``om[i] + 2 pi k`` that is
     > ``phi`` -- the same as ``searchsorted(ext, phi, "right") % E`` with
-    ``ext`` the periodic extension -- through a bin table plus a few fix-up
-    steps (much faster than ``searchsorted`` on unsorted queries).
+    ``ext`` the periodic extension -- from a table of ``_ANGLE_BINS`` bins:
+    the answer itself for a bin that no table angle comes within 2e-9 of
+    (the same for every query in it), ``searchsorted`` for the few queries in
+    the other bins (much faster than ``searchsorted`` on all the unsorted
+    queries).
     """
 
     def __init__(self, om: np.ndarray):
-        two_pi = 2.0 * np.pi
-        self.n = om.size
-        ext = np.concatenate([om - 2.0 * two_pi, om - two_pi, om, om + two_pi, [np.inf]])
+        n = self.n = om.size
+        ext = np.concatenate([om - 2.0 * _TWO_PI, om - _TWO_PI, om, om + _TWO_PI, _INF1])
         self.ext = ext
-        lo, hi = -two_pi - 0.25, two_pi + 0.25
-        self.lo = lo
-        self.scale = _ANGLE_BINS / (hi - lo)
-        b = lo + np.arange(_ANGLE_BINS + 1) / self.scale
-        # lut[i]: entries <= (lower bin edge - 1e-9); a query in bin i has at
-        # most (entries in the widened bin) more entries below it.  Table
-        # angles are >= 1e-9 apart, so widening adds at most one entry.
-        # lut[i] = searchsorted(ext, b[i] - 1e-9, "right"), via a histogram
-        pos = np.searchsorted(b - 1e-9, ext[:-1], side="left")
-        lut = np.cumsum(np.bincount(pos, minlength=b.size + 1)[: b.size]).astype(np.intp)
-        self.lut = lut[:-1]
-        self.steps = int(np.max(np.diff(lut))) + 1
+        # lut[i] = (entries <= lower edge of bin i - 1e-9) % E = searchsorted(ext, b[i] - 1e-9, "right") % E:
+        # entry j is counted from bin pos[j] on (pos sorted), so value v holds on bins [pos[v-1], pos[v])
+        pos = np.searchsorted(_LUT_EDGES, ext[:-1], side="left")
+        np.minimum(pos, _ANGLE_BINS, out=pos)
+        runs = np.empty(pos.size + 1, dtype=pos.dtype)
+        runs[0] = pos[0]
+        np.subtract(pos[1:], pos[:-1], out=runs[1:-1])
+        runs[-1] = _ANGLE_BINS - pos[-1]
+        lut = np.repeat(np.arange(ext.size) % n, runs)
+        # bins whose queries an entry v can separate (v in (b[i] - 1e-9, phi] for
+        # phi in bin i; the bin index of a query is exact up to ~1e-15): with
+        # b[pos - 1] - 1e-9 < v <= b[pos] - 1e-9 this is bin pos - 1, and also
+        # bin pos - 2 when v is within ~1e-9 above b[pos - 1] - 1e-9.  Their
+        # queries go to searchsorted.  (Indices -1, -2 only mark the last bins,
+        # which no query in [-2 pi, 2 pi] reaches.)
+        pos -= 1
+        lut[pos] = -1
+        low = pos[ext[:-1] < _LUT_EDGES.take(pos) + 2e-9]
+        lut[low - 1] = -1
+        self.lut = lut
 
     def first_after(self, phi: np.ndarray) -> np.ndarray:
-        idx = self.lut[((phi - self.lo) * self.scale).astype(np.intp)]
-        ext = self.ext
-        for _ in range(self.steps):
-            idx += ext[idx] <= phi
-        return idx % self.n
+        b = phi - _LUT_LO
+        b *= _LUT_SCALE
+        idx = self.lut.take(b.astype(np.intp))
+        bad = (idx < 0).ravel().nonzero()[0]  # phi may be 2-D
+        if bad.size:
+            idx.flat[bad] = np.searchsorted(self.ext, phi.flat[bad], side="right") % self.n
+        return idx
+
+
+_TWO_PI = 2.0 * np.pi
+_INF1 = np.array([np.inf])
+_LUT_LO = -_TWO_PI - 0.25  # range of the angle lookup tables: [-2 pi, 2 pi] and a margin
+_LUT_SCALE = _ANGLE_BINS / ((_TWO_PI + 0.25) - _LUT_LO)
+_LUT_EDGES = (_LUT_LO + np.arange(_ANGLE_BINS + 1) / _LUT_SCALE) - 1e-9  # lower bin edges - 1e-9
 
 
 def _monotone_angles(ang: np.ndarray) -> np.ndarray | None:
     """Unwrap cyclic angles to start at ang[0]; None unless strictly increasing."""
     om = ang[0] + np.mod(ang - ang[0], 2.0 * np.pi)
-    if om.size > 1 and not np.all(np.diff(om) > 0.0):
+    if om.size > 1 and not (om[1:] > om[:-1]).all():
         return None
     return om
 
 
 class _Hull:
-    """Per-mask precomputation for the vectorised kernel (built once per mask).
+    """Per-mask precomputation for the vectorised kernels (built once per mask).
+
+    Built at once (all that the dense kernel and the fallback need; cheap):
 
     * ``polygon`` (shapely hull), ``ring`` ((E + 1, 2) closed ring in shapely's
-      order), ``cx, cy`` (area centroid, shapely's ``hull.centroid``);
-    * per-edge arrays (edge ``i`` runs from ring vertex ``i`` to ``i + 1``),
-      ``sgn`` (+1 if the ring is counter-clockwise in the (x, y) frame taken
-      as y-up, -1 otherwise; GEOS gives -1), unit inward normals ``nix, niy``
-      and offsets ``c0`` so that ``h_i(P) = n_i . P - c0_i`` is the signed
-      distance of P to the line of edge ``i`` (>= 0 inside);
+      order; ``rx, ry`` its columns), ``cx, cy`` (area centroid, shapely's
+      ``hull.centroid``);
+    * per-edge arrays (edge ``i`` runs from ring vertex ``i`` to ``i + 1``):
+      ``ax, ay, bx, by``, ``ex, ey``, ``len2``, ``elen``, and ``sgn`` (+1 if
+      the ring is counter-clockwise in the (x, y) frame taken as y-up, -1
+      otherwise; GEOS gives -1), ``sex, sey = sgn * (ex, ey)``.
+
+    Built on first use (:meth:`prepare`, called by :func:`_hull_block`; reading
+    any of these attributes also triggers it), the tables of the O(log E)
+    kernel:
+
+    * unit inward normals ``nix, niy`` and offsets ``c0`` so that
+      ``h_i(P) = n_i . P - c0_i`` is the signed distance of P to the line of
+      edge ``i`` (>= 0 inside); ``prev``, ``next``, ``nb`` (both, (E, 2)) and
+      the neighbours' lines ``nb_nx, nb_ny, nb_c0``; ``vx2, vy2, vc2`` (vertices
+      twice over, ``vc2`` as complex ``x + iy``) and ``nix2, niy2, c02``;
     * ``dirs``: table of edge directions (``sgn * atan2(e_i)`` increase along
       the ring) used to find support vertices;
     * ``conflict[i]``: some edge not adjacent to edge ``i`` comes within
       ~1e-3 px of it (thin slivers only; such contacts go to the fallback);
-    * the inner parallel polygon at ``_INNER_OFFSET`` px, kept as the table
-      ``wedges`` of its vertex directions seen from the centroid, for the
-      "far from the boundary" test of interior points
-      (``inner_ok`` is False when it cannot be used; then those points take
-      the dense path).
+      never for lattice hulls of images below ~990 px (see :meth:`_conflicts`);
+
+    and, on first use of :attr:`inner_ok` / :meth:`far_inside`, the bands of the
+    inner parallel polygon at ``_INNER_OFFSET`` px (:meth:`_inner`) for the
+    "far from the boundary" test of segment endpoints (``inner_ok`` is False
+    when it cannot be used; then no point is declared far).
     """
 
-    def __init__(self, polygon: Polygon):
+    _LAZY = frozenset(
+        (
+            "nix", "niy", "c0", "prev", "next", "vx2", "vy2", "vc2", "nix2", "niy2", "c02", "nb", "nb_nx", "nb_ny",
+            "nb_c0", "dirs", "conflict", "_inner_built",
+        )
+    )
+
+    def __init__(self, polygon: Polygon, lattice: bool | None = None):
         self.polygon = polygon
-        ring = np.asarray(polygon.exterior.coords, dtype=np.float64)
+        self._lattice = lattice  # vertices on the integer lattice (None: not known)
+        ring = shapely.get_coordinates(polygon)  # == polygon.exterior.coords (no holes)
         self.ring = ring
+        self.rx, self.ry = rx, ry = ring[:, 0].copy(), ring[:, 1].copy()
         c = polygon.centroid
         self.cx, self.cy = float(c.x), float(c.y)
-        ax, ay = ring[:-1, 0].copy(), ring[:-1, 1].copy()
-        bx, by = ring[1:, 0].copy(), ring[1:, 1].copy()
+        ax, ay = rx[:-1], ry[:-1]
+        bx, by = rx[1:], ry[1:]
         ex, ey = bx - ax, by - ay
         len2 = ex * ex + ey * ey
-        elen = np.sqrt(len2)
-        e = ax.size
-        self.n_edges = e
+        self.n_edges = ax.size
         self.ax, self.ay, self.bx, self.by = ax, ay, bx, by
-        self.ex, self.ey, self.len2, self.elen = ex, ey, len2, elen
-        self.sgn = sgn = 1.0 if float(np.sum(ax * by - bx * ay)) > 0.0 else -1.0
-        self.nix = -sgn * ey / elen
-        self.niy = sgn * ex / elen
-        self.c0 = self.nix * ax + self.niy * ay
-        idx = np.arange(e)
-        self.prev = idx - 1
-        self.prev[0] = e - 1
-        self.next = idx + 1
-        self.next[-1] = 0
-        # vertices twice over, so that a chain i..j (j < i + E) indexes directly
-        self.vx2 = np.concatenate([ax, ax])
-        self.vy2 = np.concatenate([ay, ay])
+        self.ex, self.ey, self.len2, self.elen = ex, ey, len2, np.sqrt(len2)
+        self.sgn = sgn = 1.0 if float(np.dot(ax, by) - np.dot(bx, ay)) > 0.0 else -1.0
+        self.sex, self.sey = (ex, ey) if sgn > 0.0 else (-ex, -ey)
+        self._prepared = False
+
+    def __getattr__(self, name):  # only called for attributes not set yet
+        if name in _Hull._LAZY and not self.__dict__.get("_prepared", True):
+            self.prepare()
+            return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def prepare(self) -> None:
+        """Build the tables of the O(log E) kernel (once)."""
+        if self._prepared:
+            return
+        self._prepared = True
+        ax, ay, ex, ey, elen, sgn = self.ax, self.ay, self.ex, self.ey, self.elen, self.sgn
+        e = self.n_edges
+        # rows: vertex x, y, unit inward normal x, y, offset c0 -- twice over,
+        # so that a chain i..j (j < i + E) indexes directly
+        t = np.empty((5, 2 * e))
+        np.multiply(ey, -sgn, out=t[2, :e])
+        t[2, :e] /= elen
+        np.multiply(ex, sgn, out=t[3, :e])
+        t[3, :e] /= elen
+        np.multiply(t[2, :e], ax, out=t[4, :e])
+        t[4, :e] += t[3, :e] * ay
+        t[0, :e] = ax
+        t[1, :e] = ay
+        t[:, e:] = t[:, :e]
+        self.vx2, self.vy2, self.nix2, self.niy2, self.c02 = t
+        self.vc2 = t[0] + 1j * t[1]  # vertices as complex numbers
+        self.nix, self.niy, self.c0 = t[2, :e], t[3, :e], t[4, :e]
+        self.prev, self.next, nb = _ring_indices(e)
+        self.nb = nb
+        # lines of the two neighbours of each edge (prev, next), (E, 2) each
+        self.nb_nx, self.nb_ny, self.nb_c0 = t[2:].take(nb, axis=1)
         om = _monotone_angles(sgn * np.arctan2(ey, ex))
         if om is None:  # pragma: no cover - GEOS hulls are strictly convex
             raise ValueError("hull ring is not strictly convex")
         self.dirs = _AngleTable(om)
-        self.n_iter = max(1, int(math.ceil(math.log2(max(e - 1, 2)))))
         self.conflict = self._conflicts(force=False)
-        self._inner()
+        self._inner_built = False
+
+    @property
+    def inner_ok(self) -> bool:
+        """Whether the inner parallel polygon is usable (built on first use)."""
+        if not self._inner_built:
+            self._inner()
+        return self._inner_ok
 
     # ------------------------------------------------------------------ #
     def _conflicts(self, force: bool = False) -> np.ndarray:
@@ -360,7 +502,9 @@ class _Hull:
         out = np.zeros(e, dtype=bool)
         if e <= 3:
             return out
-        lattice = bool(np.all(self.ax == np.round(self.ax)) and np.all(self.ay == np.round(self.ay)))
+        lattice = self._lattice
+        if lattice is None:
+            lattice = bool(np.all(self.ax == np.round(self.ax)) and np.all(self.ay == np.round(self.ay)))
         if not force and lattice and float(self.elen.max()) * (_NEAR_TOL + 2e-6) < 0.99:
             return out
         x0 = np.minimum(self.ax, self.bx)
@@ -392,43 +536,68 @@ class _Hull:
         return out
 
     def _inner(self) -> None:
-        """Inner parallel polygon {P: h_i(P) >= _INNER_OFFSET for all i}."""
-        self.inner_ok = False
+        """Bands of the inner parallel polygon {P: h_i(P) >= _INNER_OFFSET for all i}.
+
+        The inner polygon's vertex ``k`` is where the offset lines of edges
+        ``k - 1`` and ``k`` meet (valid while no offset edge vanishes or turns
+        round; else ``inner_ok`` is False).  The hull's height is cut into at
+        most ``_BANDS`` bands of (about) 1 px between lines ``y_r``; on each
+        line the polygon's chord ``[XL_r, XR_r]`` is interpolated along its two
+        chains between its lowest and highest vertex (NaN off the polygon).  By
+        convexity the rectangle ``[max(XL_r, XL_(r+1)), min(XR_r, XR_(r+1))] x
+        [y_r, y_(r+1)]`` lies inside the inner polygon; it is kept 1e-9 px
+        narrower (rounding: ~1e-13 px).
+        """
+        self._inner_built = True
+        self._inner_ok = False
         d = _INNER_OFFSET
         nx, ny = self.nix, self.niy
         pnx, pny = nx[self.prev], ny[self.prev]
         denom = 1.0 + pnx * nx + pny * ny
-        if not np.all(denom > 1e-9):
+        if not (denom > 1e-9).all():
             return
-        # vertex k of the inner polygon: offset lines of edges k-1 and k meet
         wx = self.ax + d * (pnx + nx) / denom
         wy = self.ay + d * (pny + ny) / denom
         # every offset edge keeps its direction (no edge vanishes)
         wnx, wny = wx[self.next], wy[self.next]
-        if not np.all((wnx - wx) * self.ex + (wny - wy) * self.ey > 0.0):
+        if not ((wnx - wx) * self.ex + (wny - wy) * self.ey > 0.0).all():
             return
-        # the centroid is well inside
-        if not np.all(nx * self.cx + ny * self.cy - self.c0 > d + 1e-6):
-            return
-        om = _monotone_angles(self.sgn * np.arctan2(wy - self.cy, wx - self.cx))
-        if om is None:
-            return
-        self.wedges = _AngleTable(om)
-        self.inner_ok = True
+        e = self.n_edges
+        i0 = int(np.argmin(wy))
+        k = (int(np.argmax(wy)) - i0) % e
+        wx, wy = np.concatenate([wx[i0:], wx[:i0]]), np.concatenate([wy[i0:], wy[:i0]])  # vertex 0: the lowest
+        chains = (np.arange(k + 1), np.concatenate([[0], np.arange(e - 1, k - 1, -1)]))
+        y_lo, y_hi = float(self.ry.min()), float(self.ry.max())
+        nb = max(1, min(_BANDS, int(math.ceil(y_hi - y_lo))))
+        step = (y_hi - y_lo) / nb
+        ys = y_lo + step * np.arange(nb + 1)
+        xa, xb = (
+            np.interp(ys, np.maximum.accumulate(wy[c]), wx[c], left=np.nan, right=np.nan) for c in chains
+        )
+        xl, xr = np.minimum(xa, xb), np.maximum(xa, xb)  # NaN (off the polygon) propagates
+        x0 = np.maximum(xl[:-1], xl[1:])
+        x0 += 1e-9
+        x1 = np.minimum(xr[:-1], xr[1:])
+        x1 -= 1e-9
+        self._bands = (y_lo, 1.0 / step, nb - 1, x0, x1)
+        self._inner_ok = bool((x0 <= x1).any())
 
     # ------------------------------------------------------------------ #
     def far_inside(self, px: np.ndarray, py: np.ndarray) -> np.ndarray:
         """True where P is certainly inside the inner polygon, hence more than
-        1e-3 px from every hull edge (no contact).  False = undecided."""
+        1e-3 px from every hull edge (no contact): P in the rectangle of its
+        band (see :meth:`_inner`).  False = undecided."""
         if not self.inner_ok:
             return np.zeros(px.shape, dtype=bool)
-        j = self.wedges.first_after(self.sgn * np.arctan2(py - self.cy, px - self.cx))
-        # P lies in the wedge of inner edge j-1 (or, by rounding, a neighbour)
-        lim = _INNER_OFFSET + 1e-9
-        ok = np.ones(px.shape, dtype=bool)
-        for k in (self.prev[self.prev[j]], self.prev[j], j):
-            ok &= self.nix[k] * px + self.niy[k] * py - self.c0[k] > lim
-        return ok
+        y_lo, inv_step, last, x0, x1 = self._bands
+        r = py - y_lo
+        r *= inv_step
+        r = r.astype(np.intp)
+        # points off the hull's height go to the first / last band, which are
+        # empty (their outer line lies off the inner polygon: NaN bounds)
+        np.maximum(r, 0, out=r)
+        np.minimum(r, last, out=r)
+        return (px >= x0.take(r)) & (px <= x1.take(r))
 
     def contacts_clipped(self, px, py, k):
         """Contact edge of points on edge k (clipped intersection ends).
@@ -442,48 +611,117 @@ class _Hull:
         reference then uses as they are.  Returns (edge, ambiguous)."""
         edge = k.copy()
         amb = self.conflict[k]
-        for nb, vx, vy in ((self.prev[k], self.ax, self.ay), (self.next[k], self.bx, self.by)):
-            h = self.nix[nb] * px + self.niy[nb] * py - self.c0[nb]
-            sel = np.flatnonzero(np.abs(h) < _NEAR_TOL)
-            if sel.size:
-                j = nb[sel]
-                qx, qy = px[sel], py[sel]
-                dist = _geos_point_segment_distance(qx, qy, self.ax[j], self.ay[j], self.bx[j], self.by[j])
-                close = dist < CONTACT_TOL
-                edge[sel] = np.where(close, np.minimum(edge[sel], j), edge[sel])
-                ks = k[sel]  # the vertex shared by edge k and this neighbour
-                at_vertex = np.hypot(qx - vx[ks], qy - vy[ks]) < _VERTEX_TOL
-                amb[sel] |= (np.abs(dist - CONTACT_TOL) <= _THRESH_TOL) | at_vertex
+        # distances to the lines of both neighbours, (M, 2): prev, next
+        h = self.nb_nx.take(k, axis=0)  # take: much faster than fancy indexing of rows
+        h *= px[:, None]
+        hy = self.nb_ny.take(k, axis=0)
+        hy *= py[:, None]
+        h += hy
+        h -= self.nb_c0.take(k, axis=0)
+        np.abs(h, out=h)
+        near = (h < _NEAR_TOL).ravel().nonzero()[0]
+        if near.size > 16:
+            sel, side = near >> 1, near & 1
+            ks = k[sel]
+            j = self.nb[ks, side]
+            qx, qy = px[sel], py[sel]
+            dist = _geos_point_segment_distance(qx, qy, self.ax[j], self.ay[j], self.bx[j], self.by[j])
+            close = (dist < CONTACT_TOL).nonzero()[0]
+            np.minimum.at(edge, sel[close], j[close])
+            # the vertex shared by edge k and this neighbour: A_k (prev) or B_k (next)
+            vx = np.where(side == 0, self.ax[ks], self.bx[ks])
+            vy = np.where(side == 0, self.ay[ks], self.by[ks])
+            at_vertex = np.hypot(qx - vx, qy - vy) < _VERTEX_TOL
+            flag = (np.abs(dist - CONTACT_TOL) <= _THRESH_TOL) | at_vertex
+            amb[sel[flag]] = True
+        elif near.size:  # the same in Python floats (a few points: no numpy call overhead)
+            ax, ay, bx, by = self.ax, self.ay, self.bx, self.by
+            for f in near.tolist():
+                i, side = f >> 1, f & 1
+                kk = int(k[i])
+                j = int(self.nb[kk, side])
+                x, y = float(px[i]), float(py[i])
+                dist = _point_segment_distance(x, y, float(ax[j]), float(ay[j]), float(bx[j]), float(by[j]))
+                if dist < CONTACT_TOL and j < edge[i]:
+                    edge[i] = j
+                vx, vy = (float(ax[kk]), float(ay[kk])) if side == 0 else (float(bx[kk]), float(by[kk]))
+                if abs(dist - CONTACT_TOL) <= _THRESH_TOL or math.hypot(x - vx, y - vy) < _VERTEX_TOL:
+                    amb[i] = True
         return edge, amb
 
-    def contacts_dense(self, px, py):
-        """Contact edge (-1: none) of arbitrary points, exact distances to all
-        edges.  Returns (edge, ambiguous)."""
-        edge = np.full(px.size, -1, dtype=np.intp)
-        amb = np.zeros(px.size, dtype=bool)
-        for s in range(0, px.size, _DENSE_CHUNK):
-            sl = slice(s, s + _DENSE_CHUNK)
-            edges = (self.ax, self.ay, self.bx, self.by, self.ex, self.ey, self.len2, self.elen)
-            dist = _edge_distances_geos(px[sl, None], py[sl, None], *edges)
-            close = dist < CONTACT_TOL
-            edge[sl] = np.where(close.any(axis=1), close.argmax(axis=1), -1)
-            amb[sl] = np.any(np.abs(dist - CONTACT_TOL) <= _THRESH_TOL, axis=1)
+    def contacts_dense(self, px, py, clipped=None):
+        """Contact edge (-1: none) of arbitrary points: exact (GEOS) distances
+        to all edges, the first edge in ring order within ``CONTACT_TOL``.
+        Ambiguous: some distance within ``_THRESH_TOL`` of ``CONTACT_TOL``, or,
+        where ``clipped`` (a clipped intersection end), the point within
+        ``_VERTEX_TOL`` of a hull vertex (see :meth:`contacts_clipped`).
+        Returns (edge, ambiguous)."""
+        n = px.size
+        if n > _DENSE_CHUNK:
+            edge = np.empty(n, dtype=np.intp)
+            amb = np.empty(n, dtype=bool)
+            for s in range(0, n, _DENSE_CHUNK):
+                sl = slice(s, s + _DENSE_CHUNK)
+                edge[sl], amb[sl] = self.contacts_dense(px[sl], py[sl], None if clipped is None else clipped[sl])
+            return edge, amb
+        # _geos_point_segment_distance for all (point, edge) pairs, the distances
+        # to the ring vertices computed once: B_i = A_(i+1) exactly, so |P - B_i| is |P - A_(i+1)|
+        vdx = px[:, None] - self.rx  # (n, E + 1)
+        vdy = py[:, None] - self.ry
+        dxa, dya = vdx[:, :-1], vdy[:, :-1]
+        ex, ey, len2 = self.ex, self.ey, self.len2
+        r = dxa * ex
+        r += dya * ey
+        r /= len2
+        dist = dxa * ey
+        dist -= dya * ex
+        dist /= len2
+        np.abs(dist, out=dist)
+        dist *= self.elen
+        vd = vdx * vdx
+        vd += vdy * vdy
+        np.sqrt(vd, out=vd)
+        np.copyto(dist, vd[:, :-1], where=r <= 0.0)
+        np.copyto(dist, vd[:, 1:], where=r >= 1.0)
+        close = dist < CONTACT_TOL
+        edge = np.where(close.any(axis=1), close.argmax(axis=1), -1)
+        dist -= CONTACT_TOL
+        amb = (np.abs(dist, out=dist) <= _THRESH_TOL).any(axis=1)
+        if clipped is not None:
+            amb |= clipped & (vd < _VERTEX_TOL).any(axis=1)
         return edge, amb
 
-    def contacts_interior(self, px, py):
+    def contacts_near(self, px, py):
         """Contact edge (-1: none) of unclipped intersection ends (inside the
-        hull).  Returns (edge, ambiguous)."""
+        hull) not known to be far inside.  Returns (edge, ambiguous).  Points
+        farther than ``_INNER_OFFSET`` from every edge line are no contact;
+        the others go to :meth:`contacts_dense`."""
         edge = np.full(px.size, -1, dtype=np.intp)
         amb = np.zeros(px.size, dtype=bool)
-        und = np.flatnonzero(~self.far_inside(px, py))
+        h = self.nix * px[:, None]
+        h += self.niy * py[:, None]
+        h -= self.c0
+        und = (~(h > _INNER_OFFSET + 1e-9).all(axis=1)).nonzero()[0]
         if und.size:
             edge[und], amb[und] = self.contacts_dense(px[und], py[und])
         return edge, amb
 
 
+@functools.lru_cache(maxsize=256)
+def _ring_indices(e: int):
+    """prev, next and their (E, 2) stack for a ring of E edges (read-only, cached)."""
+    idx = np.arange(e)
+    prev = np.roll(idx, 1)
+    nxt = np.roll(idx, -1)
+    nb = np.stack([prev, nxt], axis=1)
+    for a in (prev, nxt, nb):
+        a.setflags(write=False)
+    return prev, nxt, nb
+
+
 def _hull_of_mask(mask: np.ndarray) -> _Hull:
     """Hull of a validated bool mask (from the pruned row extremes)."""
-    return _Hull(_polygon_hull(_candidate_points(mask)))
+    return _Hull(_candidate_hull(_candidate_points(mask)), lattice=True)  # GEOS keeps input coordinates
 
 
 # --------------------------------------------------------------------------- #
@@ -512,7 +750,11 @@ def closing_segments(grasps) -> tuple[np.ndarray, np.ndarray]:
     ValueError
         grasps not of shape (N, 5) or not finite.
     """
-    g = _as_grasps(grasps)
+    return _segments(_as_grasps(grasps))
+
+
+def _segments(g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`closing_segments` of validated grasps (see :func:`_as_grasps`)."""
     t = np.radians(g[:, 4])
     half = 0.5 * g[:, 2]
     dx = half * np.cos(t)
@@ -631,71 +873,106 @@ def _reference_one(
     return q / r
 
 
-def _reference_batch(hull: Polygon, centroid: Point, p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
-    """:func:`_reference_one` for many segments at once (the fallback of the
-    vectorised path), with the same rules and the same values (checked against
-    the loop in the tests): the intersections are GEOS's own, through
-    shapely's vectorised ``intersection``; the distances (ends to edges,
-    centroid to segment) use the numpy replica of GEOS's point-to-segment
-    formula, which is bit-identical to ``shapely.distance``."""
+def _reference_q(hull: _Hull, p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
+    """q of :func:`_reference_one` (rules 1-5) for many segments at once (the
+    fallback of the vectorised path), with the same rules and the same values
+    (checked against the loop in the tests): the intersections are GEOS's
+    own, through shapely's vectorised ``intersection`` with ``hull.polygon``;
+    the end-to-edge distances replicate GEOS's point-to-segment formula
+    operation for operation (:func:`_first_contacts`), bit-identical to
+    ``shapely.distance``, and the terms are the same :func:`_sin_term`.  R is
+    not computed here (the caller has it)."""
     n = p1.shape[0]
-    out = np.empty(n, dtype=np.float64)
     if n == 0:
-        return out
-    ring = shapely.get_coordinates(hull.exterior)
-    eax, eay, ebx, eby = ring[:-1, 0], ring[:-1, 1], ring[1:, 0], ring[1:, 1]
-    eex = ebx - eax
-    eey = eby - eay
-    lines = shapely.linestrings(np.stack([p1, p2], axis=1))
-    inter = shapely.intersection(lines, hull)
-    dx = p2[:, 0] - p1[:, 0]
-    dy = p2[:, 1] - p1[:, 1]
+        return np.empty(0, dtype=np.float64)
+    inter = shapely.intersection(shapely.linestrings(np.stack([p1, p2], axis=1)), hull.polygon)
     coords, idx = shapely.get_coordinates(inter, return_index=True)
-    counts = np.bincount(idx, minlength=n)
-    start = np.cumsum(counts) - counts
-    kind = np.where(shapely.is_empty(inter), -1, shapely.get_type_id(inter))
-    ends = np.zeros((n, 2, 2))
-    nends = np.zeros(n, dtype=np.intp)
-    pt = np.flatnonzero(kind == 0)  # Point: one end
-    ends[pt, 0] = coords[start[pt]]
-    nends[pt] = 1
-    ls = np.flatnonzero(kind == 1)  # LineString: first and last coordinates
-    ends[ls, 0] = coords[start[ls]]
-    ends[ls, 1] = coords[start[ls] + counts[ls] - 1]
-    nends[ls] = 2
-    for i in np.flatnonzero(kind > 1):  # multi-part / collection: extremes along d
-        cs = coords[start[i] : start[i] + counts[i]]
-        proj = (cs[:, 0] - p1[i, 0]) * dx[i] + (cs[:, 1] - p1[i, 1]) * dy[i]
-        ends[i, 0] = cs[int(np.argmin(proj))]
-        ends[i, 1] = cs[int(np.argmax(proj))]
-        nends[i] = 2
-    same = (nends == 2) & (ends[:, 0, 0] == ends[:, 1, 0]) & (ends[:, 0, 1] == ends[:, 1, 1])
-    nends[same] = 1
-    # contacts: first edge in ring order within CONTACT_TOL of each end
-    rows, slot = np.nonzero(np.arange(2)[None, :] < nends[:, None])
-    pe = ends[rows, slot]
-    dist = _geos_point_segment_distance(pe[:, 0:1], pe[:, 1:2], eax, eay, ebx, eby)  # == shapely.distance
-    close = dist < CONTACT_TOL
-    hit = close.any(axis=1)
-    first = close.argmax(axis=1)
-    r, k = rows[hit], first[hit]
-    term = np.abs(dx[r] * eey[k] - dy[r] * eex[k]) / (
-        np.sqrt(dx[r] * dx[r] + dy[r] * dy[r]) * np.sqrt(eex[k] * eex[k] + eey[k] * eey[k])
-    )
-    ncon = np.bincount(r, minlength=n)
-    tsum = np.zeros(n)
-    first_term = np.full(n, np.nan)
-    # q = terms[0] + terms[1] in end order (slot 0 first), as in the loop
-    order = np.lexsort((slot[hit], r))
-    r_o, t_o = r[order], term[order]
-    lead = np.ones(r_o.size, dtype=bool)
-    lead[1:] = r_o[1:] != r_o[:-1]
-    first_term[r_o[lead]] = t_o[lead]
-    tsum[r_o[~lead]] = first_term[r_o[~lead]] + t_o[~lead]
-    q = np.where(ncon == 2, tsum, np.where(ncon == 1, 0.0, -1.0))
+    counts = np.bincount(idx, minlength=n).tolist()
+    kinds = shapely.get_type_id(inter).tolist()
+    cl = coords.tolist()
+    d = (p2 - p1).tolist()
+    owner, ends = [], []
+    pos = 0
+    for i in range(n):
+        c = counts[i]
+        if c == 0:  # empty intersection (a non-empty geometry has coordinates): no ends
+            continue
+        if kinds[i] == 0:  # Point: one end
+            e = [cl[pos]]
+        elif kinds[i] == 1:  # LineString: its first and last coordinates
+            e = [cl[pos], cl[pos + c - 1]]
+        else:  # multi-part / collection: extreme coordinates along d
+            cs = coords[pos : pos + c]
+            proj = (cs[:, 0] - p1[i, 0]) * d[i][0] + (cs[:, 1] - p1[i, 1]) * d[i][1]
+            e = [cl[pos + int(np.argmin(proj))], cl[pos + int(np.argmax(proj))]]
+        if len(e) == 2 and e[0][0] == e[1][0] and e[0][1] == e[1][1]:
+            e = e[:1]
+        owner.extend([i] * len(e))
+        ends.extend(e)
+        pos += c
+    q = [-1.0] * n
+    if ends:
+        pe = np.asarray(ends, dtype=np.float64)
+        first = _first_contacts(hull, pe[:, 0].copy(), pe[:, 1].copy())  # first edge within CONTACT_TOL
+        ex, ey = hull.ex.tolist(), hull.ey.tolist()  # bx - ax, by - ay of edge.coords
+        terms: list[list[float]] = [[] for _ in range(n)]
+        for i, k in zip(owner, first):
+            if k >= 0:
+                terms[i].append(_sin_term(d[i][0], d[i][1], ex[k], ey[k]))
+        for i in set(owner):
+            t = terms[i]
+            q[i] = t[0] + t[1] if len(t) == 2 else (0.0 if len(t) == 1 else -1.0)
+    return np.array(q, dtype=np.float64)
+
+
+def _point_segment_distance(x: float, y: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """:func:`_geos_point_segment_distance` for one point and one segment, in
+    Python floats (the same operations, hence the same bits)."""
+    ex, ey = bx - ax, by - ay
+    len2 = ex * ex + ey * ey
+    dxa, dya = x - ax, y - ay
+    if len2 == 0.0:
+        return math.sqrt(dxa * dxa + dya * dya)
+    r = (dxa * ex + dya * ey) / len2
+    if r <= 0.0:
+        return math.sqrt(dxa * dxa + dya * dya)
+    if r >= 1.0:
+        dxb, dyb = x - bx, y - by
+        return math.sqrt(dxb * dxb + dyb * dyb)
+    return abs(((ay - y) * ex - (ax - x) * ey) / len2) * math.sqrt(len2)
+
+
+def _first_contacts(hull: _Hull, px: np.ndarray, py: np.ndarray) -> list[int]:
+    """First edge in ring order within ``CONTACT_TOL`` of each point (-1: none),
+    by exact GEOS distances (as :meth:`_Hull.contacts_dense`).  Up to 64 points:
+    only the edges whose line is within ``_NEAR_TOL`` (a superset of those
+    within ``CONTACT_TOL``) get the distance, evaluated in Python floats with
+    the operations of :func:`_geos_point_segment_distance` (the same bits)."""
+    if px.size > 64:
+        return hull.contacts_dense(px, py)[0].tolist()
+    f = hull.ex * (py[:, None] - hull.ay)
+    f -= hull.ey * (px[:, None] - hull.ax)  # e x (P - A): distance to the edge line times |e|, signed
+    np.abs(f, out=f)
+    near_p, near_e = np.nonzero(f < _NEAR_TOL * hull.elen)
+    first = [-1] * px.size
+    ax, ay, bx, by = hull.ax, hull.ay, hull.bx, hull.by
+    for i, k in zip(near_p.tolist(), near_e.tolist()):
+        if first[i] >= 0:
+            continue  # an earlier edge in ring order already qualifies (near_e is sorted per point)
+        x, y = float(px[i]), float(py[i])
+        d = _point_segment_distance(x, y, float(ax[k]), float(ay[k]), float(bx[k]), float(by[k]))
+        if d < CONTACT_TOL:
+            first[i] = k
+    return first
+
+
+def _reference_batch(hull: Polygon, centroid: Point, p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
+    """:func:`_reference_one` for many segments at once: q from
+    :func:`_reference_q`, R from the numpy replica of GEOS's point-to-segment
+    distance (bit-identical to ``centroid.distance(segment)``)."""
+    q = _reference_q(_Hull(hull), p1, p2)
     r = _geos_point_segment_distance(centroid.x, centroid.y, p1[:, 0], p1[:, 1], p2[:, 0], p2[:, 1])
-    out[:] = q / (r + R_EPS)
-    return out
+    return q / (r + R_EPS)
 
 
 def torque_surrogate_reference(mask, grasps) -> np.ndarray:
@@ -774,86 +1051,128 @@ def _geos_point_segment_distance(px, py, ax, ay, bx, by) -> np.ndarray:
     dist_b = np.sqrt(dxb * dxb + dyb * dyb)
     dist = np.where(r <= 0.0, dist_a, np.where(r >= 1.0, dist_b, perp))
     same = (ex == 0.0) & (ey == 0.0)  # A == B (exact, like GEOS)
-    if np.any(same):
+    if same.any():
         dist = np.where(same, dist_a, dist)
     return dist
 
 
-def _edge_distances_geos(px, py, ax, ay, bx, by, ex, ey, len2, sqrt_len2) -> np.ndarray:
-    """:func:`_geos_point_segment_distance` for broadcastable points / edges
-    without zero-length edges, with the per-edge constants precomputed
-    (``ex = bx - ax``, ``ey = by - ay``, ``len2``, ``sqrt(len2)``)."""
-    dxa = px - ax
-    dya = py - ay
-    r = (dxa * ex + dya * ey) / len2
-    # s = ((A.y - p.y) ex - (A.x - p.x) ey) / len2 ; the negations are exact.
-    s = (dxa * ey - dya * ex) / len2
-    dist = np.abs(s) * sqrt_len2
-    lo = r <= 0.0
-    hi = r >= 1.0
-    if lo.any():
-        dist = np.where(lo, np.sqrt(dxa * dxa + dya * dya), dist)
-    if hi.any():
-        dxb = px - bx
-        dyb = py - by
-        dist = np.where(hi, np.sqrt(dxb * dxb + dyb * dyb), dist)
-    return dist
+def _q_from_contacts(hull: _Hull, edge: np.ndarray, dx, dy, nd) -> np.ndarray:
+    """q from the contact edges ``edge`` ((2, M): entry and exit end, -1 = no
+    contact) of M segments ``d = (dx, dy)``, ``nd = sqrt(dx * dx + dy * dy)``:
+    the terms ``|d x e| / (|d| |e|)`` exactly as :func:`_sin_term`."""
+    # edge -1 gives an unused term
+    term = hull.ey.take(edge)
+    term *= dx
+    t2 = hull.ex.take(edge)
+    t2 *= dy
+    term -= t2
+    np.abs(term, out=term)
+    t2 = hull.elen.take(edge)
+    t2 *= nd
+    term /= t2
+    c = edge >= 0
+    return np.where(c[0] & c[1], term[0] + term[1], np.where(c[0] ^ c[1], 0.0, -1.0))
 
 
-def _q_from_contacts(edge_in, edge_out, dx, dy, ex, ey, elen) -> np.ndarray:
-    """q from the contact edges (-1 = no contact) of the two intersection ends."""
-    c_in = edge_in >= 0
-    c_out = edge_out >= 0
-    ei = np.where(c_in, edge_in, 0)
-    eo = np.where(c_out, edge_out, 0)
-    nd = np.sqrt(dx * dx + dy * dy)
-    t_in = np.abs(dx * ey[ei] - dy * ex[ei]) / (nd * elen[ei])
-    t_out = np.abs(dx * ey[eo] - dy * ex[eo]) / (nd * elen[eo])
-    return np.where(c_in & c_out, t_in + t_out, np.where(c_in ^ c_out, 0.0, -1.0))
-
-
-def _centroid_R(hull: _Hull, p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
+def _centroid_R(
+    hull: _Hull, p1: np.ndarray, p2: np.ndarray, ex=None, ey=None, len2=None, seglen=None
+) -> np.ndarray:
     """R = GEOS distance(centroid, segment p1 -> p2) + 1e-5, bit-identical to
-    shapely's ``centroid.distance(LineString([p1, p2]))`` (the formula of
-    :func:`_geos_point_segment_distance`, endpoint branches evaluated only
-    where taken)."""
-    px, py = hull.cx, hull.cy
-    ax, ay = p1[:, 0], p1[:, 1]
-    ex = p2[:, 0] - ax
-    ey = p2[:, 1] - ay
-    len2 = ex * ex + ey * ey
+    shapely's ``centroid.distance(LineString([p1, p2]))`` (see
+    :func:`_centroid_dist`).  ``ex, ey = p2 - p1``, ``len2 = ex * ex + ey * ey``
+    and ``seglen = sqrt(len2)`` where the caller has them (the same bits)."""
+    ax, ay, bx, by = p1[:, 0], p1[:, 1], p2[:, 0], p2[:, 1]
+    if ex is None:
+        ex = bx - ax
+        ey = by - ay
+        len2 = ex * ex + ey * ey
+        seglen = np.sqrt(len2)
+    return _centroid_dist(hull.cx, hull.cy, ax, ay, bx, by, ex, ey, len2, seglen)
+
+
+def _centroid_dist(px: float, py: float, ax, ay, bx, by, ex, ey, len2, seglen) -> np.ndarray:
+    """GEOS distance of the point (px, py) to the segments A -> B, + 1e-5 (the
+    formula of :func:`_geos_point_segment_distance`, endpoint branches
+    evaluated only where taken); ``e = B - A``, ``len2 = |e|^2``, ``seglen =
+    sqrt(len2)``."""
     dxa = px - ax
     dya = py - ay
     with np.errstate(divide="ignore", invalid="ignore"):
-        r = (dxa * ex + dya * ey) / len2
-        dist = np.abs(((ay - py) * ex - (ax - px) * ey) / len2) * np.sqrt(len2)
-    lo = np.flatnonzero((r <= 0.0) | (len2 == 0.0))  # A == B  <=>  len2 == 0 here
+        r = dxa * ex
+        r += dya * ey
+        r /= len2
+        # ((A.y - p.y) ex - (A.x - p.x) ey) / len2; the negations are exact
+        dist = dxa * ey
+        dist -= dya * ex
+        dist /= len2
+    np.abs(dist, out=dist)
+    dist *= seglen
+    lo = (~(r > 0.0)).nonzero()[0]  # r <= 0, or NaN: A == B (len2 == 0)
     if lo.size:
         dist[lo] = np.sqrt(dxa[lo] * dxa[lo] + dya[lo] * dya[lo])
-    hi = np.flatnonzero(r >= 1.0)
+    hi = (r >= 1.0).nonzero()[0]
     if hi.size:
-        dxb = px - p2[hi, 0]
-        dyb = py - p2[hi, 1]
+        dxb = px - bx[hi]
+        dyb = py - by[hi]
         dist[hi] = np.sqrt(dxb * dxb + dyb * dyb)
-    return dist + R_EPS
+    dist += R_EPS
+    return dist
 
 
-def _resolve_contacts(hull: _Hull, px, py, k, clipped):
+def _resolve_contacts(hull: _Hull, px, py, k, clipped, far):
     """Contact edges (-1 = none) and ambiguity of intersection ends: clipped
-    ends lie on edge ``k``; unclipped ends are segment endpoints inside the hull."""
-    edge = np.empty(px.size, dtype=np.intp)
-    amb = np.empty(px.size, dtype=bool)
-    ic = np.flatnonzero(clipped)
-    iu = np.flatnonzero(~clipped)
+    ends lie on edge ``k``; unclipped ends are segment endpoints inside the
+    hull, no contact where ``far`` (inside the inner parallel polygon)."""
+    edge = np.full(px.size, -1, dtype=np.intp)
+    amb = np.zeros(px.size, dtype=bool)
+    ic = clipped.nonzero()[0]
     if ic.size:
         edge[ic], amb[ic] = hull.contacts_clipped(px[ic], py[ic], k[ic])
+    iu = (~(clipped | far)).nonzero()[0]
     if iu.size:
-        edge[iu], amb[iu] = hull.contacts_interior(px[iu], py[iu])
+        edge[iu], amb[iu] = hull.contacts_near(px[iu], py[iu])
     return edge, amb
 
 
-def _hull_block(hull: _Hull, p1: np.ndarray, p2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Vectorised T~ for a block of segments, O(N log E).  Returns (T, ambiguous).
+def _hull_block(hull: _Hull, p1: np.ndarray, p2: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Vectorised q for a block of segments, O(N log E).  Returns (q, R, ambiguous).
+
+    Computes the segment vectors and R for all rows, and which endpoints lie
+    inside the inner parallel polygon (:meth:`_Hull.far_inside`: more than
+    2e-3 px from every edge).  A segment with both endpoints there lies inside
+    the hull away from its boundary: q = -1 (no contact) at once.  The other
+    rows go to :func:`_hull_block_rows`.
+    """
+    hull.prepare()
+    n = p1.shape[0]
+    # per-row quantities packed in one array (one gather per subset): p1x, p1y, p2x, p2y, dx, dy, |d|
+    g = np.empty((7, n))
+    g[0:2] = p1.T
+    g[2:4] = p2.T
+    np.subtract(g[2:4], g[0:2], out=g[4:6])
+    len2 = g[4] * g[4]
+    len2 += g[5] * g[5]
+    np.sqrt(len2, out=g[6])
+    R = _centroid_dist(hull.cx, hull.cy, g[0], g[1], g[2], g[3], g[4], g[5], len2, g[6])
+    far = None
+    if n >= _INNER_MIN and hull.inner_ok:
+        far = hull.far_inside(g[0:4:2], g[1:4:2])  # (2, n): p1, p2
+        both = far[0] & far[1]
+        if both.any():
+            q = np.full(n, -1.0)
+            amb = np.zeros(n, dtype=bool)
+            sel = (~both).nonzero()[0]
+            if sel.size:
+                q[sel], amb[sel] = _hull_block_rows(hull, g.take(sel, axis=1), far.take(sel, axis=1))
+            return q, R, amb
+    q, amb = _hull_block_rows(hull, g, far)
+    return q, R, amb
+
+
+def _hull_block_rows(hull: _Hull, g: np.ndarray, far) -> tuple[np.ndarray, np.ndarray]:
+    """The O(N log E) kernel proper (see :func:`_hull_block`): ``g`` the packed
+    per-row quantities (p1x, p1y, p2x, p2y, dx, dy, |d|), ``far`` (2, N)
+    whether p1 / p2 is far inside (None: not known).  Returns (q, ambiguous).
 
     1. Support vertices: the signed offsets ``s_j = d x (V_j - p1)`` of the
        ring vertices from the segment's line rise monotonically from vertex
@@ -868,167 +1187,252 @@ def _hull_block(hull: _Hull, p1: np.ndarray, p2: np.ndarray) -> tuple[np.ndarray
     3. Contacts (first edge in ring order within 1e-3 px): a clipped end lies
        on its crossing edge, so only that edge and its two neighbours can
        qualify; an unclipped end (inside the hull) is no contact when it lies
-       inside the inner parallel polygon at 2e-3 px, else all edges are tested.
+       inside the inner parallel polygon at 2e-3 px or farther than that from
+       every edge line, else all edges are tested.
     4. Rows where a rounding error could flip a discrete outcome are flagged
        ambiguous (line within 1e-6 px of supporting the hull, intersection
        shorter than 1e-6 px, crossing angle with |sin| < 1e-5, a contact
        distance within 1e-7 px of 1e-3, a clipped end within 1e-7 px of a hull
        vertex, or a sliver hull with non-adjacent edges within 1e-3 px).
     """
-    n = p1.shape[0]
+    n = g.shape[1]
     e = hull.n_edges
-    p1x, p1y = p1[:, 0], p1[:, 1]
-    p2x, p2y = p2[:, 0], p2[:, 1]
-    dx = p2x - p1x
-    dy = p2y - p1y
-    dlen = np.sqrt(dx * dx + dy * dy)
-    vx2, vy2 = hull.vx2, hull.vy2
+    p1x, p1y, dx, dy, dlen = g[0], g[1], g[4], g[5], g[6]
 
-    # ---- 1. support vertices
+    # ---- 1. support vertices: row 0 of jj is j_min, row 1 j_max
     th = np.arctan2(dy, dx)
+    phi = np.empty((2, n))
     if hull.sgn > 0.0:
-        j_min = hull.dirs.first_after(th)
-        j_max = hull.dirs.first_after(th + np.pi)
+        phi[0] = th
+        np.add(th, np.pi, out=phi[1])
     else:
-        j_min = hull.dirs.first_after(-th - np.pi)
-        j_max = hull.dirs.first_after(-th)
-    s_min = dx * (vy2[j_min] - p1y) - dy * (vx2[j_min] - p1x)
-    s_max = dx * (vy2[j_max] - p1y) - dy * (vx2[j_max] - p1x)
+        np.subtract(-np.pi, th, out=phi[0])
+        np.negative(th, out=phi[1])
+    jj = hull.dirs.first_after(phi)
+    s = hull.vy2.take(jj)
+    s -= p1y
+    s *= dx
+    t = hull.vx2.take(jj)
+    t -= p1x
+    t *= dy
+    s -= t  # s[0] = s_min, s[1] = s_max: d x (V - p1) at j_min, j_max
+    s_min, s_max = s[0], s[1]
     tol = _LEN_TOL * dlen
     crosses = (s_max > tol) & (s_min < -tol)
     ambiguous = ~crosses & (s_max >= -tol) & (s_min <= tol)  # (nearly) supporting line, or w == 0
-
     q = np.full(n, -1.0)
-    rows = np.flatnonzero(crosses)
-    if rows.size:
-        rp1x, rp1y, rdx, rdy = p1x[rows], p1y[rows], dx[rows], dy[rows]
-        a, b = j_min[rows], j_max[rows]
-        m = rows.size
-        # ---- 2. bisection, both chains at once: rows [0, m) on the rising
-        # chain a -> b, rows [m, 2m) on the falling chain b -> a with the sign
-        # of s flipped, so that both keep  s(lo) <= 0 < s(hi).
-        # Binary lifting: lo <- largest index of the chain with s <= 0 (s is
-        # monotone on [lo, hi]; probes are clamped to hi, where s > 0).
-        lo = np.concatenate([a, b])
-        hi = np.concatenate([b + e * (b <= a), a + e * (a <= b)])
-        bx2 = np.concatenate([rdx, -rdx])
-        by2 = np.concatenate([rdy, -rdy])
-        c2 = np.concatenate([rdx * rp1y - rdy * rp1x, rdy * rp1x - rdx * rp1y])
-        for it in range(hull.n_iter - 1, -1, -1):
-            probe = np.minimum(lo + (1 << it), hi)
-            np.copyto(lo, probe, where=bx2 * vy2[probe] - by2 * vx2[probe] <= c2)
-        kk = lo % e  # crossing edge of each chain
-        # crossing parameter of each chain: h_k(p1 + t d) = h_k(p1) + t (n_k . d) = 0
-        ux2 = np.concatenate([rp1x, rp1x])
-        uy2 = np.concatenate([rp1y, rp1y])
-        dx2 = np.concatenate([rdx, rdx])
-        dy2 = np.concatenate([rdy, rdy])
-        nkx, nky = hull.nix[kk], hull.niy[kk]
-        rate = nkx * dx2 + nky * dy2
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tk = (hull.c0[kk] - nkx * ux2 - nky * uy2) / rate
-        rlen = dlen[rows]
-        ill2 = np.abs(rate) < _SIN_TOL * np.concatenate([rlen, rlen])  # ill-conditioned crossing
-        ta, tb = tk[:m], tk[m:]
-        first_a = ta <= tb
-        k1, k2 = kk[:m], kk[m:]
-        t_in = np.maximum(np.minimum(ta, tb), 0.0)
-        t_out = np.minimum(np.maximum(ta, tb), 1.0)
-        length = (t_out - t_in) * rlen
-        amb_r = ill2[:m] | ill2[m:] | (np.abs(length) <= _LEN_TOL)
-        ambiguous[rows] = amb_r
-        sub = np.flatnonzero((length > 0.0) & ~amb_r)
-        if sub.size:
-            r2 = rows[sub]
-            ti, to = t_in[sub], t_out[sub]
-            sdx, sdy = rdx[sub], rdy[sub]
-            fa = first_a[sub]
-            k_in = np.where(fa, k1[sub], k2[sub])
-            k_out = np.where(fa, k2[sub], k1[sub])
-            # ends: t_in == 0 gives p1 and t_out == 1 gives p2, exactly
-            pin_x = rp1x[sub] + ti * sdx
-            pin_y = rp1y[sub] + ti * sdy
-            back = 1.0 - to
-            pout_x = p2x[r2] - back * sdx
-            pout_y = p2y[r2] - back * sdy
-            # ---- 3. contacts of both ends at once
-            edge, amb_c = _resolve_contacts(
-                hull,
-                np.concatenate([pin_x, pout_x]),
-                np.concatenate([pin_y, pout_y]),
-                np.concatenate([k_in, k_out]),
-                np.concatenate([ti > 0.0, to < 1.0]),
-            )
-            ms = sub.size
-            q[r2] = _q_from_contacts(edge[:ms], edge[ms:], sdx, sdy, hull.ex, hull.ey, hull.elen)
-            ambiguous[r2] |= amb_c[:ms] | amb_c[ms:]
-
-    return q / _centroid_R(hull, p1, p2), ambiguous
-
-
-def _hull_block_dense(hull: _Hull, p1: np.ndarray, p2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Plain O(N x E) variant of :func:`_hull_block`: Cyrus-Beck clipping
-    against every edge and N x 2 x E distances.  An independent cross-check for
-    the tests.  Returns (T, ambiguous) with comparable ambiguity flags."""
-    ax, ay, bx, by = hull.ax, hull.ay, hull.bx, hull.by
-    ex, ey, len2, elen = hull.ex, hull.ey, hull.len2, hull.elen
-    sgn = hull.sgn
-    sex, sey = sgn * ex, sgn * ey
-    n = p1.shape[0]
-    p1x, p1y = p1[:, 0:1], p1[:, 1:2]
-    p2x, p2y = p2[:, 0:1], p2[:, 1:2]
-    dx = p2[:, 0] - p1[:, 0]
-    dy = p2[:, 1] - p1[:, 1]
-    seglen = np.sqrt(dx * dx + dy * dy)
-    num = sex * (p1y - ay) - sey * (p1x - ax)  # (n, E): f(p1 + t d) = num + t den >= 0 inside
-    den = sex * dy[:, None] - sey * dx[:, None]
+    rows = crosses.nonzero()[0]
+    m = rows.size
+    if m == 0:
+        return q, ambiguous
+    if m == n:
+        gr, lo = g, jj
+    else:
+        gr, lo = g.take(rows, axis=1), jj.take(rows, axis=1)
+    rp1x, rp1y, rdx, rdy, rlen = gr[0], gr[1], gr[4], gr[5], gr[6]
+    # ---- 2. bisection, both chains at once: row 0 on the rising chain
+    # a -> b, row 1 on the falling chain b -> a with the sign of s flipped, so
+    # that both keep  s(lo) <= 0 < s(hi).  Binary lifting: lo <- largest index
+    # of the chain with s <= 0 (s is monotone on [lo, hi]; probes are clamped
+    # to hi, where s > 0).  s(j) <= 0  <=>  Im(V_j w) <= c, w = dx - i dy.
+    a, b = lo[0], lo[1]
+    hi = np.empty((2, m), dtype=np.intp)
+    np.add(b, e * (b <= a), out=hi[0])
+    np.add(a, e * (a <= b), out=hi[1])
+    w2 = np.empty((2, m), dtype=np.complex128)
+    w2.real[0] = rdx
+    w2.imag[0] = rdy
+    np.negative(w2[0], out=w2[1])
+    np.conjugate(w2, out=w2)
+    c2 = np.empty((2, m))
+    np.subtract(rdx * rp1y, rdy * rp1x, out=c2[0])
+    np.negative(c2[0], out=c2[1])
+    probe = np.empty((2, m), dtype=np.intp)
+    step = np.empty((2, m), dtype=np.intp)
+    t1 = np.empty((2, m), dtype=np.complex128)
+    below = np.empty((2, m), dtype=bool)
+    vc2 = hull.vc2
+    np.subtract(hi, lo, out=probe)
+    n_iter = max(1, int(probe.max() - 1).bit_length())  # lo ends within [lo, hi - 1]: offsets < 2^n_iter
+    for it in range(n_iter - 1, -1, -1):
+        np.add(lo, 1 << it, out=probe)
+        np.minimum(probe, hi, out=probe)
+        np.take(vc2, probe, out=t1, mode="wrap")  # indices are valid: "wrap" only avoids buffering
+        t1 *= w2
+        np.less_equal(t1.imag, c2, out=below)
+        np.multiply(below, 1 << it, out=step)
+        lo += step  # below implies that probe was not clamped (s(hi) > 0)
+    kk = lo  # crossing edge of each chain (lo < 2E; the per-edge tables are doubled)
+    # crossing parameter of each chain: h_k(p1 + t d) = h_k(p1) + t (n_k . d) = 0
+    nkx, nky = hull.nix2[kk], hull.niy2[kk]
+    rate = nkx * rdx
+    rate += nky * rdy
+    nkx *= rp1x
+    nky *= rp1y
+    tk = hull.c02[kk]
+    tk -= nkx
+    tk -= nky
     with np.errstate(divide="ignore", invalid="ignore"):
-        tq = -num / den
-    t_enter = np.max(np.where(den > 0.0, tq, 0.0), axis=1, initial=0.0)
-    t_exit = np.min(np.where(den < 0.0, tq, 1.0), axis=1, initial=1.0)
-    parallel_out = np.any((den == 0.0) & (num < 0.0), axis=1)
-    length = (t_exit - t_enter) * seglen
-    nonempty = (~parallel_out) & (length > 0.0)
-    f2 = sgn * (ex * (p2y - ay) - ey * (p2x - ax))
-    tol_c = _LEN_TOL * elen
-    collinear = np.any((np.abs(num) <= tol_c) & (np.abs(f2) <= tol_c), axis=1)
-    ambiguous = collinear | (np.abs(length) <= _LEN_TOL)
+        tk /= rate
+    ill = np.abs(rate) < _SIN_TOL * rlen  # ill-conditioned crossing
+    ta, tb = tk[0], tk[1]
+    first_a = ta <= tb
+    tt = np.empty((2, m))  # t_in, t_out
+    np.minimum(ta, tb, out=tt[0])
+    np.maximum(ta, tb, out=tt[1])
+    np.maximum(tt[0], 0.0, out=tt[0])
+    np.minimum(tt[1], 1.0, out=tt[1])
+    length = (tt[1] - tt[0]) * rlen
+    amb_r = ill[0] | ill[1] | (np.abs(length) <= _LEN_TOL)
+    ambiguous[rows] = amb_r
+    ok = (length > 0.0) & ~amb_r
+    if not ok.all():
+        sub = ok.nonzero()[0]
+        if sub.size == 0:
+            return q, ambiguous
+        rows, first_a = rows[sub], first_a[sub]
+        gr, tt, kk = gr.take(sub, axis=1), tt.take(sub, axis=1), kk.take(sub, axis=1)
+    ms = rows.size
+    sp1x, sp1y, sp2x, sp2y, sdx, sdy, slen = gr
+    t_in, t_out = tt[0], tt[1]
+    # ends (row 0 entry, row 1 exit): t_in == 0 gives p1 and t_out == 1 gives p2, exactly
+    px = np.empty((2, ms))
+    py = np.empty((2, ms))
+    np.multiply(t_in, sdx, out=px[0])
+    px[0] += sp1x
+    np.multiply(t_in, sdy, out=py[0])
+    py[0] += sp1y
+    back = 1.0 - t_out
+    np.multiply(back, sdx, out=px[1])
+    np.subtract(sp2x, px[1], out=px[1])
+    np.multiply(back, sdy, out=py[1])
+    np.subtract(sp2y, py[1], out=py[1])
+    ks = np.where(first_a, kk, kk[::-1])  # entry edge, exit edge
+    ks -= e * (ks >= e)
+    clipped = np.empty((2, ms), dtype=bool)
+    np.greater(t_in, 0.0, out=clipped[0])
+    np.less(t_out, 1.0, out=clipped[1])
+    # an unclipped end is p1 (entry) or p2 (exit): is it far inside?
+    far_e = np.zeros((2, ms), dtype=bool) if far is None else far.take(rows, axis=1)
+    # ---- 3. contacts of both ends at once
+    edge, amb_c = _resolve_contacts(
+        hull, px.reshape(-1), py.reshape(-1), ks.reshape(-1), clipped.reshape(-1), far_e.reshape(-1)
+    )
+    q[rows] = _q_from_contacts(hull, edge.reshape(2, ms), sdx, sdy, slen)
+    ambiguous[rows] |= amb_c[:ms] | amb_c[ms:]
+    return q, ambiguous
+
+
+def _hull_block_dense(hull: _Hull, p1: np.ndarray, p2: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """O(N x E) variant of :func:`_hull_block`, for small N: no per-hull tables
+    (only the per-edge arrays), few numpy calls.  Returns (q, R, ambiguous).
+
+    The same decisions and the same ambiguity flags as :func:`_hull_block`,
+    each taken over all edges / vertices at once: the line (nearly) supports
+    or misses the hull (``s`` = offsets ``d x (V_j - p1)`` of all vertices),
+    Cyrus-Beck clipping against every edge (entry = largest entering
+    parameter, exit = smallest leaving one; the crossing edges are those),
+    an ill-conditioned crossing, an intersection shorter than 1e-6 px; the
+    contacts of both ends from exact (GEOS) distances to every edge (the first
+    in ring order within 1e-3 px: no neighbour or conflict reasoning needed),
+    flagged within 1e-7 px of the threshold or, for clipped ends, of a hull
+    vertex.  Also the independent cross-check of :func:`_hull_block` in the
+    tests."""
+    n = p1.shape[0]
+    p1x, p1y = p1[:, 0], p1[:, 1]
+    dx = p2[:, 0] - p1x
+    dy = p2[:, 1] - p1y
+    len2 = dx * dx + dy * dy
+    dlen = np.sqrt(len2)
+    R = _centroid_R(hull, p1, p2, dx, dy, len2, dlen)
+    wx = p1x[:, None] - hull.ax  # (n, E): p1 - V_j
+    wy = p1y[:, None] - hull.ay
+    dxc, dyc = dx[:, None], dy[:, None]
+    s = dyc * wx
+    s -= dxc * wy  # d x (V_j - p1), as s in _hull_block
+    s_max = s.max(axis=1)
+    s_min = s.min(axis=1)
+    tol = _LEN_TOL * dlen
+    crosses = (s_max > tol) & (s_min < -tol)
+    ambiguous = ~crosses & (s_max >= -tol) & (s_min <= tol)  # (nearly) supporting line, or w == 0
     q = np.full(n, -1.0)
-    rows = np.flatnonzero(nonempty & ~ambiguous)
-    if rows.size:
-        te, tx = t_enter[rows], t_exit[rows]
-        rdx, rdy = dx[rows], dy[rows]
-        pin_x = np.where(te == 0.0, p1[rows, 0], p1[rows, 0] + te * rdx)
-        pin_y = np.where(te == 0.0, p1[rows, 1], p1[rows, 1] + te * rdy)
-        pout_x = np.where(tx == 1.0, p2[rows, 0], p1[rows, 0] + tx * rdx)
-        pout_y = np.where(tx == 1.0, p2[rows, 1], p1[rows, 1] + tx * rdy)
-        ex_, ey_ = np.concatenate([pin_x, pout_x]), np.concatenate([pin_y, pout_y])
-        edge, amb_c = hull.contacts_dense(ex_, ey_)
-        vd = np.hypot(ex_[:, None] - ax, ey_[:, None] - ay).min(axis=1)
-        amb_c |= vd < _VERTEX_TOL  # near a vertex: GEOS's overlay decides (see contacts_clipped)
+    rows = crosses.nonzero()[0]
+    m = rows.size
+    if m == 0:
+        return q, R, ambiguous
+    if m < n:
+        wx, wy, dxc, dyc, dlen = wx[rows], wy[rows], dxc[rows], dyc[rows], dlen[rows]
+    # Cyrus-Beck: f_i(p1 + t d) = f_i(p1) + t den_i >= 0 inside, f_i(P) = sgn e_i x (P - A_i)
+    den = hull.sex * dyc
+    den -= hull.sey * dxc
+    tq = hull.sey * wx
+    tq -= hull.sex * wy  # -f_i(p1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tq /= den
+    t_ent = np.where(den > 0.0, tq, -np.inf)
+    t_ext = np.where(den < 0.0, tq, np.inf)
+    k_in = t_ent.argmax(axis=1)
+    k_out = t_ext.argmin(axis=1)
+    ar = np.arange(m)
+    t_in = np.maximum(t_ent[ar, k_in], 0.0)
+    t_out = np.minimum(t_ext[ar, k_out], 1.0)
+    length = (t_out - t_in) * dlen
+    # ill-conditioned crossing: |sin(d, e_k)| = |den_k| / (|d| |e_k|) < _SIN_TOL
+    lim = _SIN_TOL * dlen
+    elen = hull.elen
+    amb_r = (np.abs(den[ar, k_in]) < lim * elen[k_in]) | (np.abs(den[ar, k_out]) < lim * elen[k_out])
+    amb_r |= np.abs(length) <= _LEN_TOL
+    ok = (length > 0.0) & ~amb_r
+    ambiguous[rows] = amb_r
+    if not ok.all():
+        sub = ok.nonzero()[0]
+        rows, t_in, t_out, dlen = rows[sub], t_in[sub], t_out[sub], dlen[sub]
         m = rows.size
-        q[rows] = _q_from_contacts(edge[:m], edge[m:], rdx, rdy, ex, ey, elen)
-        ambiguous[rows] |= amb_c[:m] | amb_c[m:]
-    return q / _centroid_R(hull, p1, p2), ambiguous
+        if m == 0:
+            return q, R, ambiguous
+    sdx, sdy = dx[rows], dy[rows]
+    # ends: t_in == 0 gives p1 and t_out == 1 gives p2, exactly (as in _hull_block)
+    px = np.empty(2 * m)
+    py = np.empty(2 * m)
+    px[:m] = p1x[rows] + t_in * sdx
+    py[:m] = p1y[rows] + t_in * sdy
+    back = 1.0 - t_out
+    px[m:] = p2[rows, 0] - back * sdx
+    py[m:] = p2[rows, 1] - back * sdy
+    edge, amb_c = hull.contacts_dense(px, py, np.concatenate([t_in > 0.0, t_out < 1.0]))
+    q[rows] = _q_from_contacts(hull, edge.reshape(2, m), sdx, sdy, dlen)
+    ambiguous[rows] |= amb_c[:m] | amb_c[m:]
+    return q, R, ambiguous
 
 
 def _torque_hull(
     hull: _Hull, p1: np.ndarray, p2: np.ndarray, *, exact: bool = True, kernel=None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Blocked vectorised kernel; when ``exact``, rows flagged ambiguous are
-    recomputed with the reference routine.  Returns (T, ambiguous)."""
-    kernel = _hull_block if kernel is None else kernel
-    chunk = _CHUNK if kernel is _hull_block else _DENSE_CHUNK
+    """T~ of the closing segments p1 -> p2 on a hull; returns (T, ambiguous).
+
+    ``kernel`` (default: :func:`_hull_block_dense` while N x E <=
+    ``_DENSE_WORK``, else :func:`_hull_block`) gives q per block of grasps;
+    when ``exact``, rows it flags ambiguous get q from the reference rules
+    (:func:`_reference_q`); R is computed once for all rows."""
     n = p1.shape[0]
-    out = np.empty(n, dtype=np.float64)
-    amb = np.zeros(n, dtype=bool)
-    for s in range(0, n, chunk):
-        e = min(n, s + chunk)
-        out[s:e], amb[s:e] = kernel(hull, p1[s:e], p2[s:e])
-    idx = np.flatnonzero(amb)
-    if exact and idx.size:
-        out[idx] = _reference_batch(hull.polygon, hull.polygon.centroid, p1[idx], p2[idx])
-    return out, amb
+    if kernel is None:
+        kernel = _hull_block_dense if n * hull.n_edges <= _DENSE_WORK else _hull_block
+    chunk = _CHUNK if kernel is _hull_block else _DENSE_CHUNK
+    if n <= chunk:
+        q, r, amb = kernel(hull, p1, p2)
+    else:
+        q = np.empty(n, dtype=np.float64)
+        r = np.empty(n, dtype=np.float64)
+        amb = np.empty(n, dtype=bool)
+        for s in range(0, n, chunk):
+            e = min(n, s + chunk)
+            q[s:e], r[s:e], amb[s:e] = kernel(hull, p1[s:e], p2[s:e])
+    if exact:
+        idx = amb.nonzero()[0]
+        if idx.size:
+            q[idx] = _reference_q(hull, p1[idx], p2[idx])
+    q /= r
+    return q, amb
 
 
 # --------------------------------------------------------------------------- #
@@ -1205,8 +1609,7 @@ def torque_surrogate(mask, grasps, *, boundary: str = "hull") -> np.ndarray:
     boundary : {"hull", "contour"}, keyword-only
         ``"hull"`` (default): the anchor's filter, exactly as defined in the
         module docstring, equal to :func:`torque_surrogate_reference` to
-        1e-6 (in practice bit-identical ``R`` and identical ``q`` up to
-        rounding of the terms).
+        1e-6 (in practice bit for bit: the same ``R`` and the same terms).
         ``"contour"``: optional variant using the real mask boundary: the
         external contours of ``cv2.findContours(..., RETR_EXTERNAL,
         CHAIN_APPROX_NONE)`` as closed polygons (vertices at boundary pixel
@@ -1242,7 +1645,7 @@ def torque_surrogate(mask, grasps, *, boundary: str = "hull") -> np.ndarray:
     hull = _hull_of_mask(m)
     if g.shape[0] == 0:
         return np.empty(0, dtype=np.float64)
-    p1, p2 = closing_segments(g)
+    p1, p2 = _segments(g)
     if boundary == "hull":
         return _torque_hull(hull, p1, p2)[0]
     return _torque_contour(m, hull, p1, p2)
