@@ -12,7 +12,7 @@ so a stage may look up the rows of any earlier stage for the same chunk by id (`
 Modes:
 - by default chunk k depends on its inputs only;
 - ``chained = True``: chunk k also depends on this stage's outputs for chunks < k (dedup against earlier
-  kept samples); fingerprints chain and ``ctx.previous()`` returns those outputs;
+  kept samples); fingerprints chain and ``ctx.earlier`` / ``ctx.read_own(j)`` give those outputs;
 - ``needs_all_inputs = True``: every chunk depends on all input chunks (split: category frequencies
   over the dataset); :meth:`Stage.prepare` sees all inputs first.
 """
@@ -68,10 +68,6 @@ class ChunkContext:
     uses_seed: bool = True  # False for stages that do not declare "seed" in ``globals_read``
     earlier: list[int] = field(default_factory=list)  # chained stages: this stage's chunks before this one
     read_own: Callable[[int], list[dict]] = lambda k: []  # chained stages: the output rows of chunk k
-
-    def previous(self) -> list[dict]:
-        """Chained stages: every output row of this stage's earlier chunks, in order."""
-        return [r for j in self.earlier for r in self.read_own(j)]
 
     def rng(self, sample_id: str, *extra: object):
         """The generator for this (run seed, sample, stage[, extra])."""

@@ -325,19 +325,6 @@ def test_random_float_grasps_on_a_large_ellipse_are_bit_identical():
     assert np.array_equal(vec, ref)
 
 
-def test_batched_fallback_equals_the_loop_bit_for_bit():
-    # the vectorised path recomputes flagged rows with _reference_batch (shapely's vectorised GEOS calls);
-    # it must give exactly what the per-grasp loop gives, also on degenerate integer grasps
-    rng = np.random.default_rng(8)
-    for m in (RECT, DIAMOND, disc_mask(30, 30, 12, (64, 64))):
-        h = T._hull_of_mask(m)
-        g = _random_grasps(rng, m, 400)
-        p1, p2 = closing_segments(g)
-        got = T._reference_batch(h.polygon, h.polygon.centroid, p1, p2)
-        assert np.array_equal(got, torque_surrogate_reference(m, g))
-    assert T._reference_batch(h.polygon, h.polygon.centroid, p1[:0], p2[:0]).shape == (0,)
-
-
 def test_empty_grasp_array():
     out = torque_surrogate(RECT, np.zeros((0, 5)))
     assert out.dtype == np.float64 and out.shape == (0,)

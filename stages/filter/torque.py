@@ -966,15 +966,6 @@ def _first_contacts(hull: _Hull, px: np.ndarray, py: np.ndarray) -> list[int]:
     return first
 
 
-def _reference_batch(hull: Polygon, centroid: Point, p1: np.ndarray, p2: np.ndarray) -> np.ndarray:
-    """:func:`_reference_one` for many segments at once: q from
-    :func:`_reference_q`, R from the numpy replica of GEOS's point-to-segment
-    distance (bit-identical to ``centroid.distance(segment)``)."""
-    q = _reference_q(_Hull(hull), p1, p2)
-    r = _geos_point_segment_distance(centroid.x, centroid.y, p1[:, 0], p1[:, 1], p2[:, 0], p2[:, 1])
-    return q / (r + R_EPS)
-
-
 def torque_surrogate_reference(mask, grasps) -> np.ndarray:
     """Torque surrogate T~ by a straightforward per-grasp shapely loop.
 
