@@ -109,3 +109,37 @@ def test_bad_backend_output_becomes_rejects_not_crashes(tmp_path):
     # index % 5 == 4 -> 4, 9, 14 refused; index % 3 == 2 (and not refused) -> 2, 5, 8, 11 invalid
     assert s.reasons == {"llm_refused": 3, "invalid_scene": 4}
     assert (s.n_in, s.n_out, s.n_rejected) == (15, 8, 7)
+
+
+def test_split_balance_partition_gives_mostly_base_images_without_leaks(backend):
+    """A seeded run of 300 template scenes: the frequency rule recovers the fixed partition, at least 60%
+    of the images are base, and no image mixes in a second new-category object."""
+    from collections import Counter
+
+    from pipeline.ids import rng_for, sample_id
+    from stages.scenes.template import category_partition
+    from stages.split import assign_sides, sample_split
+
+    catalog = load_catalog()
+    new = category_partition(catalog, 0.3, 0)
+    cats = sorted({o.lvis for o in catalog.objects.values()})
+    assert len(new) == len(cats) - int(np.floor(0.7 * len(cats) + 0.5))  # the split stage's rounding
+    assert category_partition(catalog, 0.3, 0) == new != category_partition(catalog, 0.3, 1)
+    seed = 11
+    scenes = [backend.generate(i, rng_for(seed, sample_id(seed, i), "scenes")) for i in range(300)]
+    lvis = [[catalog.objects[o["key"]].lvis for o in s["objects"]] for s in scenes]
+    assert all(sum(c in new for c in cs) <= 1 for cs in lvis)
+    counts = Counter(c for cs in lvis for c in cs)
+    sides = assign_sides(counts, 0.7)
+    assert {c for c, side in sides.items() if side == "new"} == new & set(counts)
+    splits = Counter(sample_split(sides[c] for c in cs) for cs in lvis)
+    assert splits["base"] / 300 >= 0.6
+    assert abs(splits["base"] / 300 - 0.7) < 0.08  # base_scenes = 0.7, binomial sd 0.026
+
+
+def test_balance_off_draws_from_the_whole_catalog():
+    from stages.scenes import BalanceParams
+
+    b = TemplateBackend.from_config(ScenesConfig(balance=BalanceParams(enabled=False)))
+    assert b.balance is None and b.new_categories == frozenset()
+    assert validate_scene(b.generate(0, np.random.default_rng(0))) is None

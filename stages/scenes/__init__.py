@@ -8,7 +8,7 @@ output (e.g. from an LLM) becomes a reject with a reason instead of a crash.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
@@ -24,12 +24,37 @@ MAX_OBJECTS = 10  # the Grasp-Anything layout indexes objects with one digit
 
 
 @dataclass(frozen=True)
+class BalanceParams:
+    """How the ``template`` backend keeps base images plentiful without leaking new categories.
+
+    Before any scene is drawn, the catalog's LVIS categories are split once into a *new* set (a share
+    ``new_categories`` of them, picked by ``partition_seed``, not by the run seed, so every run shares the
+    partition) and a *base* set. A scene is a base scene with probability ``base_scenes``: all its objects
+    are of base categories. Otherwise it holds exactly one object of a new category among base ones. Base
+    categories then appear several times more often than new ones, so the split stage's frequency rule
+    (the ``split.base_fraction`` most frequent categories are base) recovers the partition, and with it
+    about ``base_scenes`` of the images are base. ``new_categories`` should equal ``1 - split.base_fraction``.
+    """
+
+    enabled: bool = True
+    new_categories: float = 0.3
+    base_scenes: float = 0.7
+    partition_seed: int = 0
+
+    def __post_init__(self) -> None:
+        require(0.0 < self.new_categories < 1.0, "new_categories", f"must be in (0, 1), got {self.new_categories}")
+        require(0.0 <= self.base_scenes <= 1.0, "base_scenes", f"must be in [0, 1], got {self.base_scenes}")
+        require(self.partition_seed >= 0, "partition_seed", f"must be >= 0, got {self.partition_seed}")
+
+
+@dataclass(frozen=True)
 class ScenesConfig:
     backend: str = "template"
     num_scenes: int = 300
     min_objects: int = 2
     max_objects: int = 5
     extra_part_instruction: float = 0.5  # chance of a part-level instruction for a part other than the first
+    balance: BalanceParams = field(default_factory=BalanceParams)  # template backend only
 
     def __post_init__(self) -> None:
         require(1 <= self.num_scenes <= 100_000_000, "num_scenes", f"must be in [1, 1e8], got {self.num_scenes}")

@@ -1,7 +1,8 @@
 """The offline ``template`` scenes backend: seeded scenes from the object catalog and text templates.
 
 Every draw comes from the generator it is given (derived from run seed, sample id and stage), so a scene
-depends only on its id. Objects in one scene are distinct catalog types, so every instruction names one
+depends only on its id. Objects are drawn from one side of a fixed category partition (base scenes) or
+hold one new-category object among base ones (new scenes), see :class:`stages.scenes.BalanceParams`. Objects in one scene are distinct catalog types, so every instruction names one
 object unambiguously. The object-level instruction targets the object's first part (its most graspable
 one, as the catalog orders them); part-level instructions name their part.
 """
@@ -65,6 +66,15 @@ class Templates:
         return t
 
 
+def category_partition(catalog: Catalog, new_share: float, seed: int) -> frozenset[str]:
+    """The LVIS categories of the catalog set aside as *new*: ``n - floor((1 - new_share) * n + 0.5)`` of
+    the ``n`` categories (the split stage's rounding), drawn by ``seed`` alone (not the run seed)."""
+    cats = sorted({o.lvis for o in catalog.objects.values()})
+    n_new = len(cats) - int(np.floor((1.0 - new_share) * len(cats) + 0.5))
+    order = np.random.default_rng(seed).permutation(len(cats))
+    return frozenset(cats[int(i)] for i in order[:n_new])
+
+
 def _pick(rng: np.random.Generator, seq):
     return seq[int(rng.integers(len(seq)))]
 
@@ -74,12 +84,21 @@ class TemplateBackend:
     model = None
 
     def __init__(self, catalog: Catalog, templates: Templates, min_objects: int, max_objects: int,
-                 extra_part_instruction: float):
+                 extra_part_instruction: float, balance=None):
         self.catalog = catalog
         self.templates = templates
         self.keys = sorted(catalog.objects)
         if max_objects > len(self.keys):
             raise ValueError(f"scenes.max_objects={max_objects} exceeds the {len(self.keys)} catalog objects")
+        self.balance = balance if balance is not None and balance.enabled else None
+        self.new_categories: frozenset[str] = frozenset()
+        if self.balance is not None:
+            self.new_categories = category_partition(catalog, self.balance.new_categories, self.balance.partition_seed)
+            self.base_keys = [k for k in self.keys if catalog.objects[k].lvis not in self.new_categories]
+            self.new_keys = [k for k in self.keys if catalog.objects[k].lvis in self.new_categories]
+            if max_objects > len(self.base_keys) or not self.new_keys:
+                raise ValueError(f"scenes.balance: {len(self.base_keys)} base / {len(self.new_keys)} new catalog objects "
+                                 f"cannot fill scenes of up to {max_objects} objects")
         self.min_objects = min_objects
         self.max_objects = max_objects
         self.extra_part_instruction = extra_part_instruction
@@ -91,7 +110,8 @@ class TemplateBackend:
     def from_config(cls, config) -> "TemplateBackend":
         catalog = load_catalog()  # the catalog in prompts/, which render and split read as well
         templates = Templates.load(DEFAULT_TEMPLATES)
-        return cls(catalog, templates, config.min_objects, config.max_objects, config.extra_part_instruction)
+        return cls(catalog, templates, config.min_objects, config.max_objects, config.extra_part_instruction,
+                   config.balance)
 
     # -------------------------------------------------------------------------------------------------
     def _object(self, obj: CatalogObject, rng: np.random.Generator) -> dict[str, Any]:
@@ -162,8 +182,14 @@ class TemplateBackend:
 
     def generate(self, index: int, rng: np.random.Generator) -> dict[str, Any]:
         n = int(rng.integers(self.min_objects, self.max_objects + 1))
-        chosen = rng.choice(len(self.keys), size=n, replace=False)
-        objects = [self._object(self.catalog.objects[self.keys[int(j)]], rng) for j in chosen]
+        if self.balance is None:
+            keys = [self.keys[int(j)] for j in rng.choice(len(self.keys), size=n, replace=False)]
+        elif rng.random() < self.balance.base_scenes:
+            keys = [self.base_keys[int(j)] for j in rng.choice(len(self.base_keys), size=n, replace=False)]
+        else:  # a new scene: one new-category object among base ones, at a random place in the list
+            keys = [self.base_keys[int(j)] for j in rng.choice(len(self.base_keys), size=n - 1, replace=False)]
+            keys.insert(int(rng.integers(n)), _pick(rng, self.new_keys))
+        objects = [self._object(self.catalog.objects[k], rng) for k in keys]
         surface = _pick(rng, self.catalog.surfaces).phrase
         return {
             "description": self._describe(objects, surface, rng),
