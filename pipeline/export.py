@@ -10,22 +10,26 @@ Formats (``python -m pipeline export FORMAT --out DIR``):
     ``split/grasp-anything/seen.obj`` / ``unseen.obj`` (pickled lists of ``"<id>_<i>"``: base images'
     objects are seen, new images' unseen). ``i`` is the object's position in the exported image
     (0-9: the reference loader strips ``_<one digit>.pt`` to find the image). Objects without a
-    positive grasp get no positive file and are in neither list.
+    positive grasp get no positive file and are in neither list. Rows with depth also get
+    ``depth/<id>.png``: the 416 x 416 depth image, encoded as in the shards (16-bit single-channel PNG of
+    uint16 millimetres, 0 = no depth; ``schemas/README.md``, Depth).
 ``grasp-anything-pp``
     the above per (object, part) instead of per object: ``part_mask/<id>_<i>_<j>.npy``,
     ``grasp_instructions/<id>_<i>_<j>.pkl`` (pickled str: the part-level instruction for that part,
     else the object-level one), ``grasp_label_positive|negative/<id>_<i>_<j>.pt``, and
     ``split/grasp-anything-pp/seen.obj`` / ``unseen.obj`` of ``"<id>_<i>_<j>"``; plus ``image/``,
-    ``scene_description/`` and ``mask/`` as above.
+    ``scene_description/``, ``mask/`` and ``depth/`` as above.
 ``jacquard``
     ``<id>/<i>_<id>_RGB.png``, ``<i>_<id>_mask.png`` (0/255) and ``<i>_<id>_grasps.txt`` (positive
-    grasps, one ``x;y;theta_deg;w;h`` line each), for objects with a positive grasp. There is no depth
-    image.
+    grasps, one ``x;y;theta_deg;w;h`` line each), for objects with a positive grasp; rows with depth
+    also get ``<i>_<id>_perfect_depth.tiff`` (float32 **metres**, as Jacquard ships it; 0 = no depth).
+    There is no ``stereo_depth``.
 
 Grasp angles are written as stored: the reference loaders negate theta when they build rectangles
 (their y axis points up), which gives back this project's convention (``schemas/README.md``). Images
-that are not 416 x 416 are resized to it and grasps and masks scaled with them, since the reference
-loader assumes 416.
+that are not 416 x 416 are resized to it and grasps, masks and depth scaled with them (depth by nearest
+neighbour, so edges do not mix object and surface), since the reference loader assumes 416. Rows whose
+``depth`` is null get no depth files.
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ import pyarrow.parquet as pq
 
 from pipeline.images import decode_image, encode_jpeg, encode_png
 from pipeline.masks import decode_mask
+from pipeline.images import decode_depth_png, encode_depth_png
 
 FORMATS = ("grasp-anything", "grasp-anything-pp", "jacquard")
 EXPORT_SIZE = 416
@@ -75,6 +80,16 @@ def _save_tensor(rows: np.ndarray, path: Path) -> None:
     import torch
 
     torch.save(torch.from_numpy(np.ascontiguousarray(rows)), path)
+
+
+def _depth_mm(row: dict) -> np.ndarray | None:
+    """The row's depth at the export size: (416, 416) float32 millimetres (0 = no depth), or None."""
+    if not row.get("depth"):
+        return None
+    depth = decode_depth_png(row["depth"]["bytes"])
+    if depth.shape != (EXPORT_SIZE, EXPORT_SIZE):
+        depth = cv2.resize(depth, (EXPORT_SIZE, EXPORT_SIZE), interpolation=cv2.INTER_NEAREST)
+    return depth
 
 
 def _dump(obj, path: Path) -> None:
@@ -112,11 +127,16 @@ def export(shards: Path, out: Path, fmt: str, splits: Iterable[str] = ("base", "
                 raise ValueError(f"{sid}: image is {w}x{h}; only square images can be exported at 416x416")
             image = cv2.resize(image, (EXPORT_SIZE, EXPORT_SIZE), interpolation=cv2.INTER_AREA)
         scale = EXPORT_SIZE / w
+        depth = _depth_mm(row)
         side = "seen" if row["split"] == "base" else "unseen"
         counts["images"] += 1
         if ga:
             (out / "image" / f"{sid}.jpg").write_bytes(encode_jpeg(image, jpeg_quality))
             _dump((row["description"], [o["name"] for o in row["objects"]]), out / "scene_description" / f"{sid}.pkl")
+            if depth is not None:
+                (out / "depth").mkdir(exist_ok=True)
+                (out / "depth" / f"{sid}.png").write_bytes(encode_depth_png(depth))
+                counts["depth_files"] += 1
         else:
             (out / sid).mkdir(parents=True, exist_ok=True)
         for i, obj in enumerate(row["objects"]):
@@ -158,6 +178,9 @@ def export(shards: Path, out: Path, fmt: str, splits: Iterable[str] = ("base", "
                 lines = [f"{x:.3f};{y:.3f};{th:.3f};{gw:.3f};{gh:.3f}" for _, x, y, gw, gh, th in pos.tolist()]
                 Path(f"{base}_grasps.txt").write_text("".join(line + "\n" for line in lines))
                 counts["positive_files"] += 1
+                if depth is not None:
+                    cv2.imwrite(f"{base}_perfect_depth.tiff", depth / np.float32(1000.0))
+                    counts["depth_files"] += 1
     if ga:
         split_dir = out / "split" / fmt
         split_dir.mkdir(parents=True, exist_ok=True)

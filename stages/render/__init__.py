@@ -1,8 +1,14 @@
-"""Stage 3, render: an RGB image per scene.
+"""Stage 3, render: an RGB image and a depth image per scene.
 
 Backends (``render.backend``): ``procedural`` (offline; draws each catalog object from its parts and
 knows the true object/part masks, see :mod:`stages.render.procedural`). A text-to-image backend returns
 only the image; its ``objects`` list is empty and masks come from a segmenter in the ground stage.
+
+Depth (``render.depth``): a backend with a ``depth(scene, rendered, rng)`` method returns an (H, W)
+float32 depth map in millimetres (the procedural backend: :mod:`stages.render.depth`), stored as a
+uint16-millimetre PNG in the ``depth`` column; a backend without one (text-to-image), or
+``render.depth.enabled: false``, leaves ``depth`` null. Depth draws from its own generator
+(``ctx.rng(id, "depth")``), so turning it on or off never changes the RGB bytes.
 """
 
 from __future__ import annotations
@@ -16,6 +22,8 @@ from pipeline.images import encode_png
 from pipeline.masks import encode_mask
 from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
+from pipeline.images import encode_depth_png
+from stages.render.depth import DepthParams, depth_map
 
 BACKENDS = Registry("render")
 
@@ -37,6 +45,7 @@ class RenderConfig:
     height: int = 416
     png_level: int = 3
     procedural: ProceduralParams = field(default_factory=ProceduralParams)
+    depth: DepthParams = field(default_factory=DepthParams)
 
     def __post_init__(self) -> None:
         require(32 <= self.width <= 4096, "width", f"must be in [32, 4096], got {self.width}")
@@ -61,6 +70,11 @@ class ProceduralBackend:
                             height=self.config.height, rng=rng, min_visible=self.config.procedural.min_visible,
                             max_tries=self.config.procedural.max_tries)
 
+    def depth(self, scene: dict, rendered, rng):
+        """(H, W) float32 depth in mm of a scene this backend rendered (``rendered``: its ``Rendered``)."""
+        return depth_map(scene["objects"], rendered.poses, self.catalog, width=self.config.width,
+                         height=self.config.height, params=self.config.depth, rng=rng)
+
 
 @BACKENDS.register("procedural")
 def _procedural(config: RenderConfig):
@@ -73,7 +87,7 @@ class RenderStage(Stage):
     upstream = "dedup"
     config_cls = RenderConfig
     schema = schemas.RENDER
-    media_columns = ("image",)
+    media_columns = ("image", "depth")
     code = ("stages/__init__.py", "stages/render", "prompts/catalog.yaml", "prompts/materials.yaml",
             "prompts/lvis_v1_categories.tsv")
     backends = BACKENDS
@@ -100,12 +114,23 @@ class RenderStage(Stage):
             yield {
                 "id": row["id"],
                 "image": {"bytes": encode_png(out.image, self.config.png_level), "path": f"{row['id']}.png"},
+                "depth": self._depth(row, out, ctx),
                 "width": int(out.image.shape[1]),
                 "height": int(out.image.shape[0]),
                 "objects": objects,
                 "backend": self.backend.name,
                 "model": self.backend.model,
             }
+
+    def _depth(self, row: dict, out, ctx: ChunkContext) -> dict | None:
+        """The ``depth`` column of a rendered scene: ``{bytes: uint16-mm PNG, path: <id>_depth.png}`` or None."""
+        backend_depth = getattr(self.backend, "depth", None)
+        if not self.config.depth.enabled or backend_depth is None:
+            return None
+        depth_mm = backend_depth(row, out, ctx.rng(row["id"], "depth"))
+        if depth_mm is None:
+            return None
+        return {"bytes": encode_depth_png(depth_mm, self.config.png_level), "path": f"{row['id']}_depth.png"}
 
 
 STAGE = RenderStage
