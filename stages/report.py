@@ -17,6 +17,7 @@ import pyarrow.parquet as pq
 
 from pipeline.runner import RunSummary, Selection, Stage
 from pipeline.store import ChunkStore, write_json
+from stages.filter import NEGATIVE_REASONS
 import schemas
 
 CHUNKED = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split")
@@ -34,6 +35,94 @@ def _quantiles(values: np.ndarray) -> dict[str, float]:
     q = np.quantile(values, [0.05, 0.25, 0.5, 0.75, 0.95])
     return {"p05": float(q[0]), "p25": float(q[1]), "median": float(q[2]), "p75": float(q[3]), "p95": float(q[4]),
             "mean": float(values.mean())}
+
+
+def _grasp_metrics(fstore: ChunkStore) -> dict:
+    """T~ and grasp statistics of the filter output (the ``torque`` section of metrics.json).
+
+    ``positive`` / ``positive_fraction`` / ``positive_T`` / ``positive_per_sample`` describe the grasps
+    flagged positive (T~ > 0, owned and collision-free; T~ > 0 alone with ``filter.clean: false``);
+    ``torque_positive`` counts T~ > 0 alone. ``negative_reasons`` counts each ``negative_reason`` with its
+    share of all grasps; ``cleaning`` says how many T~-positive grasps the ownership and jaw-collision
+    checks removed and that share of the T~-positive grasps. ``grasps_per_part`` /
+    ``positive_grasps_per_part`` are quantiles over the parts with at least one stored grasp (grasps
+    grouped by (id, object_index, part_index)), ``positive_grasps_per_object`` over the objects with at
+    least one stored grasp.
+    """
+    torque, positive, reason, per_sample_pos, keys = [], [], [], [], []
+    n_rows = 0
+    for k in fstore.chunks():
+        t = fstore.read(k, ["grasps", "n_positive"])
+        col = t.column("grasps").combine_chunks()
+        flat = pc.list_flatten(col)
+        torque.append(flat.field("torque").to_numpy(zero_copy_only=False))
+        positive.append(flat.field("positive").to_numpy(zero_copy_only=False).astype(bool))
+        if "negative_reason" in [f.name for f in flat.type]:
+            reason.append(np.array(flat.field("negative_reason").to_pylist(), dtype=object))
+        else:  # output of a filter before cleaning: T~ alone decided
+            reason.append(np.where(torque[-1] > 0, None, "torque").astype(object))
+        parent = pc.list_parent_indices(col).to_numpy(zero_copy_only=False).astype(np.int64) + n_rows
+        keys.append(np.column_stack([parent, flat.field("object_index").to_numpy(zero_copy_only=False),
+                                     flat.field("part_index").to_numpy(zero_copy_only=False)]).astype(np.int64))
+        per_sample_pos.append(t.column("n_positive").to_numpy())
+        n_rows += t.num_rows
+    torque = np.concatenate(torque) if torque else np.zeros(0)
+    positive = np.concatenate(positive) if positive else np.zeros(0, bool)
+    reason = np.concatenate(reason) if reason else np.zeros(0, object)
+    keys = np.concatenate(keys) if keys else np.zeros((0, 3), np.int64)
+    per_sample_pos = np.concatenate(per_sample_pos) if per_sample_pos else np.zeros(0)
+    n = len(torque)
+    pos = torque[positive]
+    t_pos = int((torque > 0).sum())
+    counts = {r: int((reason == r).sum()) for r in NEGATIVE_REASONS}
+
+    def share(a: int, b: int) -> float:
+        return float(a / b) if b else 0.0
+
+    def per_group(cols: slice) -> tuple[np.ndarray, np.ndarray]:
+        if n == 0:
+            return np.zeros(0), np.zeros(0)
+        _, inv = np.unique(keys[:, cols], axis=0, return_inverse=True)
+        inv = inv.reshape(-1)
+        return (np.bincount(inv).astype(np.float64),
+                np.bincount(inv, weights=positive.astype(np.float64)))
+
+    part_n, part_pos = per_group(slice(0, 3))
+    _, obj_pos = per_group(slice(0, 2))
+    removed = counts["not_owned"] + counts["jaw_collision"]
+    return {
+        "grasps": int(n),
+        "positive": int(len(pos)),
+        "positive_fraction": share(len(pos), n),
+        "torque_positive": t_pos,
+        "torque_positive_fraction": share(t_pos, n),
+        "negative_minus_one_over_r": int((torque < 0).sum()),
+        "zero": int((torque == 0).sum()),
+        "positive_T": _quantiles(pos),
+        "positive_per_sample": _quantiles(per_sample_pos.astype(np.float64)),
+        "negative_reasons": {r: {"count": counts[r], "share": share(counts[r], n)} for r in NEGATIVE_REASONS},
+        "cleaning": {
+            "torque_positive": t_pos,
+            "not_owned": counts["not_owned"],
+            "not_owned_share": share(counts["not_owned"], t_pos),
+            "jaw_collision": counts["jaw_collision"],
+            "jaw_collision_share": share(counts["jaw_collision"], t_pos),
+            "removed": removed,
+            "removed_share": share(removed, t_pos),
+        },
+        "grasps_per_part": _quantiles(part_n),
+        "positive_grasps_per_part": _quantiles(part_pos),
+        "positive_grasps_per_object": _quantiles(obj_pos),
+    }
+
+
+def _grasp_eval(data_dir: Path) -> dict | None:
+    """The evaluate stage's result (success rates per method), if it ran."""
+    path = Path(data_dir) / "evaluate" / "grasp_eval.json"
+    if not path.exists():
+        return None
+    result = json.loads(path.read_text())
+    return {k: result[k] for k in ("protocol", "objects", "methods", "weights") if k in result}
 
 
 def build_metrics(data_dir: Path) -> dict:
@@ -66,16 +155,7 @@ def build_metrics(data_dir: Path) -> dict:
         if stages[a]["out"] != stages[b]["in"]:
             raise ValueError(f"report: {a} put out {stages[a]['out']} samples but {b} took in {stages[b]['in']}")
 
-    torque, positive, per_sample_pos = [], 0, []
-    fstore = ChunkStore(data_dir / "filter")
-    for k in fstore.chunks():
-        t = fstore.read(k, ["grasps", "n_positive"])
-        flat = pc.list_flatten(t.column("grasps"))
-        torque.append(flat.combine_chunks().field("torque").to_numpy(zero_copy_only=False))
-        per_sample_pos.append(t.column("n_positive").to_numpy())
-    torque = np.concatenate(torque) if torque else np.zeros(0)
-    pos = torque[torque > 0]
-    per_sample_pos = np.concatenate(per_sample_pos) if per_sample_pos else np.zeros(0)
+    grasp_stats = _grasp_metrics(ChunkStore(data_dir / "filter"))
     nearest = []
     dstore = ChunkStore(data_dir / "dedup")
     for k in dstore.chunks():
@@ -97,17 +177,11 @@ def build_metrics(data_dir: Path) -> dict:
         },
         "dedup": {"kept_nearest_F1": _quantiles(nearest.astype(np.float64)),
                   "dropped": stages["dedup"]["rejected"]},
-        "torque": {
-            "grasps": int(len(torque)),
-            "positive": int(len(pos)),
-            "positive_fraction": float(len(pos) / len(torque)) if len(torque) else 0.0,
-            "negative_minus_one_over_r": int((torque < 0).sum()),
-            "zero": int((torque == 0).sum()),
-            "positive_T": _quantiles(pos),
-            "positive_per_sample": _quantiles(per_sample_pos.astype(np.float64)),
-        },
+        "torque": grasp_stats,
+        "grasp_eval": _grasp_eval(data_dir),
         "split": {
             "images": shard_manifest["counts"],
+            "base_image_share": (shard_manifest["counts"].get("base", 0) / max(1, sum(shard_manifest["counts"].values()))),
             "categories": {"total": len(cats), "base": sum(c["side"] == "base" for c in cats),
                            "new": sum(c["side"] == "new" for c in cats)},
             "objects": {"base": sum(c["objects"] for c in cats if c["side"] == "base"),

@@ -1,14 +1,21 @@
-"""Stage 6, filter: score every candidate with the torque surrogate T~ and flag positives (T~ > 0).
+"""Stage 6, filter: score every candidate with the torque surrogate T~, then clean the T~-positive ones.
 
 T~ = (cos a1 + cos a2) / R on the convex hull of the part mask the grasp was proposed on, exactly as the
-anchor dataset computes it (:func:`stages.filter.torque.torque_surrogate`; DESIGN.md section 3).
+anchor dataset computes it (:func:`stages.filter.torque.torque_surrogate`; DESIGN.md section 3). With
+``filter.clean`` (the default) a grasp with T~ > 0 must also pass two mask checks
+(:mod:`stages.filter.cleaning`): it must be owned by its part (the closing segment crosses the part and
+the centre is not on another object) and its jaws must not land on any object (the grasp's own object
+included). Every scored grasp carries ``negative_reason``: null for a positive, else the first check it
+failed, in the order ``"torque"`` (T~ <= 0), ``"not_owned"``, ``"jaw_collision"``; ``positive`` is
+``negative_reason is None``. With ``filter.clean: false`` only T~ decides (the anchor's filter).
+
 Negatives are kept and flagged unless ``filter.keep_negatives`` is false; a scene with fewer than
 ``filter.min_positive`` positive grasps is rejected (it teaches a grasp detector nothing).
 """
 
 from __future__ import annotations
 
-from collections import defaultdict
+from collections import Counter, defaultdict
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal
@@ -19,41 +26,140 @@ import schemas
 from pipeline.config import require
 from pipeline.masks import decode_mask
 from pipeline.runner import ChunkContext, Reject, Stage
+from stages.filter.cleaning import jaw_collision, owned
 from stages.filter.torque import grasp_corners, torque_surrogate, torque_surrogate_reference
 
-__all__ = ["torque_surrogate", "torque_surrogate_reference", "grasp_corners", "FilterConfig", "FilterStage"]
+__all__ = ["torque_surrogate", "torque_surrogate_reference", "grasp_corners", "FilterConfig", "FilterStage",
+           "NEGATIVE_REASONS", "score_grasps"]
+
+NEGATIVE_REASONS = ("torque", "not_owned", "jaw_collision")  # in the order the checks apply
+_COLS = ("cx", "cy", "w", "h", "theta")
 
 
 @dataclass(frozen=True)
 class FilterConfig:
+    """``filter:`` section of params.yaml.
+
+    boundary: ``"hull"`` (the anchor's T~) or ``"contour"`` (normals of the real mask boundary, opt-in).
+    keep_negatives: keep negative grasps, flagged (false: store positives only).
+    min_positive: a scene with fewer positive grasps is rejected (``no_positive_grasp``).
+    clean: apply the ownership and jaw-collision checks after T~ (false: T~ alone decides, as the anchor).
+    jaw_thickness: depth of each jaw footprint along the closing direction [px of the stored image].
+    max_jaw_overlap: tolerated share of a jaw footprint's area on an object mask, in [0, 1).
+    """
+
     boundary: Literal["hull", "contour"] = "hull"  # "contour": normals of the real mask boundary (not the anchor's)
     keep_negatives: bool = True
     min_positive: int = 1
+    clean: bool = True
+    jaw_thickness: float = 4.0
+    max_jaw_overlap: float = 0.05
 
     def __post_init__(self) -> None:
         require(self.min_positive >= 0, "min_positive", f"must be >= 0, got {self.min_positive}")
+        require(0 < self.jaw_thickness <= 100, "jaw_thickness", f"must be in (0, 100] px, got {self.jaw_thickness}")
+        require(0 <= self.max_jaw_overlap < 1, "max_jaw_overlap", f"must be in [0, 1), got {self.max_jaw_overlap}")
 
 
-def score_grasps(grasps: list[dict], part_masks: dict[tuple[int, int], np.ndarray], boundary: str = "hull"):
-    """Scored grasp rows and (object_index, part_index, detail) for parts whose mask cannot be scored."""
+class SceneMasks:
+    """Decoded masks of one ground record, all (H, W) bool of the stored image's size.
+
+    parts: ``(object_index, part_index) -> part mask``; objects: ``object_index -> object mask``.
+    """
+
+    def __init__(self, parts: dict[tuple[int, int], np.ndarray], objects: dict[int, np.ndarray]):
+        self.parts = parts
+        self.objects = objects
+        self._covers: np.ndarray | None = None
+
+    @classmethod
+    def from_ground(cls, ground: dict) -> "SceneMasks":
+        return cls(parts={(o["object_index"], p["part_index"]): decode_mask(p["mask"])
+                          for o in ground["objects"] for p in o["parts"]},
+                   objects={o["object_index"]: decode_mask(o["mask"]) for o in ground["objects"]})
+
+    def _count(self, shape: tuple[int, int]) -> np.ndarray:
+        """(H, W) uint16: how many object masks cover each pixel (computed once)."""
+        if self._covers is None or self._covers.shape != tuple(shape):
+            self._covers = np.zeros(shape, dtype=np.uint16)
+            for m in self.objects.values():
+                self._covers += m
+        return self._covers
+
+    def obstacles(self, shape: tuple[int, int]) -> np.ndarray:
+        """Union of every object mask (where no jaw may land), (H, W) bool."""
+        return self._count(shape) > 0
+
+    def others(self, object_index: int, shape: tuple[int, int]) -> np.ndarray:
+        """Union of the masks of every object except ``object_index``, (H, W) bool."""
+        own = self.objects.get(object_index)
+        return self._count(shape) > (own if own is not None else 0)
+
+
+def score_grasps(grasps: list[dict], masks: SceneMasks | dict[tuple[int, int], np.ndarray],
+                 boundary: str = "hull", config: FilterConfig | None = None):
+    """Score and flag the candidates of one scene.
+
+    Parameters
+    ----------
+    grasps : candidate rows ``{object_index, part_index, cx, cy, w, h, theta, ...}`` (schemas.CANDIDATE).
+    masks : the scene's masks; a bare ``{(object_index, part_index): part mask}`` dict scores T~ only.
+    boundary : T~ boundary, ``"hull"`` or ``"contour"``.
+    config : cleaning settings (``clean``, ``jaw_thickness``, ``max_jaw_overlap``); None = T~ only.
+
+    Returns
+    -------
+    (scored rows (schemas.SCORED, in candidate order, unscorable parts' grasps left out),
+     [(object_index, part_index, detail)] for parts whose mask cannot be scored).
+    """
+    if not isinstance(masks, SceneMasks):
+        masks = SceneMasks(parts=dict(masks), objects={})
+        config = None
+    clean = config is not None and config.clean
     groups: dict[tuple[int, int], list[int]] = defaultdict(list)
     for n, g in enumerate(grasps):
         groups[(g["object_index"], g["part_index"])].append(n)
     torque = np.full(len(grasps), np.nan)
+    reason: list[str | None] = [None] * len(grasps)
     failed = []
+    others: dict[int, np.ndarray] = {}
+    to_check: list[int] = []  # owned T~-positive candidates, for one jaw-collision call per scene
     for key, rows in groups.items():
-        arr = np.array([[grasps[n][c] for c in ("cx", "cy", "w", "h", "theta")] for n in rows], dtype=np.float64)
+        arr = np.array([[grasps[n][c] for c in _COLS] for n in rows], dtype=np.float64)
+        part = masks.parts[key]
         try:
-            torque[rows] = torque_surrogate(part_masks[key], arr, boundary=boundary)
+            t = torque_surrogate(part, arr, boundary=boundary)
         except ValueError as exc:
             failed.append((*key, str(exc)))
+            continue
+        torque[rows] = t
+        for n, tn in zip(rows, t):
+            reason[n] = None if tn > 0 else "torque"
+        live = np.flatnonzero(t > 0)
+        if not clean or len(live) == 0:
+            continue
+        if key[0] not in others:
+            others[key[0]] = masks.others(key[0], part.shape)
+        for i, o in zip(live, owned(arr[live], part, others[key[0]])):
+            if o:
+                to_check.append(rows[i])
+            else:
+                reason[rows[i]] = "not_owned"
+    if to_check:
+        arr = np.array([[grasps[n][c] for c in _COLS] for n in to_check], dtype=np.float64)
+        shape = masks.parts[(grasps[to_check[0]]["object_index"], grasps[to_check[0]]["part_index"])].shape
+        hit = jaw_collision(arr, masks.obstacles(shape), config.jaw_thickness, config.max_jaw_overlap)
+        for n, c in zip(to_check, hit):
+            if c:
+                reason[n] = "jaw_collision"
     scored = []
     for n, g in enumerate(grasps):
         if np.isnan(torque[n]):
             continue
-        row = {k: g[k] for k in ("object_index", "part_index", "cx", "cy", "w", "h", "theta")}
+        row = {k: g[k] for k in ("object_index", "part_index", *_COLS)}
         row["torque"] = float(torque[n])
-        row["positive"] = bool(torque[n] > 0)
+        row["positive"] = reason[n] is None
+        row["negative_reason"] = reason[n]
         scored.append(row)
     return scored, failed
 
@@ -68,13 +174,13 @@ class FilterStage(Stage):
 
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
         for row in rows:
-            ground = ctx.lookup("ground", row["id"])
-            masks = {(o["object_index"], p["part_index"]): decode_mask(p["mask"])
-                     for o in ground["objects"] for p in o["parts"]}
-            scored, failed = score_grasps(row["grasps"], masks, self.config.boundary)
+            masks = SceneMasks.from_ground(ctx.lookup("ground", row["id"]))
+            scored, failed = score_grasps(row["grasps"], masks, self.config.boundary, self.config)
             for i, j, detail in failed:
                 yield Reject(row["id"], "unscorable_mask", detail, item=f"obj{i}/part{j}")
             n_pos = sum(g["positive"] for g in scored)
+            why = Counter(g["negative_reason"] for g in scored if not g["positive"])
+            n_scored = len(scored)
             if not self.config.keep_negatives:
                 scored = [g for g in scored if g["positive"]]
             if not scored:
@@ -82,7 +188,8 @@ class FilterStage(Stage):
                 continue
             if n_pos < self.config.min_positive:
                 yield Reject(row["id"], "no_positive_grasp",
-                             f"{n_pos} positive of {len(scored)} grasps (< filter.min_positive={self.config.min_positive})")
+                             f"{n_pos} positive of {n_scored} grasps (< filter.min_positive={self.config.min_positive}; "
+                             f"negatives: {', '.join(f'{r} {why[r]}' for r in NEGATIVE_REASONS if why[r]) or 'none'})")
                 continue
             yield {"id": row["id"], "grasps": scored, "n_grasps": len(scored), "n_positive": n_pos}
 
