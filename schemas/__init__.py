@@ -72,6 +72,7 @@ RENDER = pa.schema(
     [
         ("id", STR),
         ("image", IMAGE),
+        ("depth", IMAGE),  # nullable: uint16-millimetre PNG (schemas/README.md, Depth); null without depth
         ("width", I32),
         ("height", I32),
         ("objects", pa.list_(RENDER_OBJECT)),
@@ -108,7 +109,9 @@ _GRASP_FIELDS = [
 CANDIDATE = pa.struct(_GRASP_FIELDS + [("proposal_score", F32)])
 GRASP = pa.schema([("id", STR), ("grasps", pa.list_(CANDIDATE)), ("backend", STR), ("model", STR)])
 
-SCORED = pa.struct(_GRASP_FIELDS + [("torque", F64), ("positive", pa.bool_())])
+# negative_reason: null for a positive grasp, else the first check it failed, in order
+# "torque" (T~ <= 0), "not_owned", "jaw_collision" (schemas/README.md, filter)
+SCORED = pa.struct(_GRASP_FIELDS + [("torque", F64), ("positive", pa.bool_()), ("negative_reason", STR)])
 FILTER = pa.schema([("id", STR), ("grasps", pa.list_(SCORED)), ("n_grasps", I32), ("n_positive", I32)])
 
 SPLIT_OBJECT = pa.struct(
@@ -165,6 +168,7 @@ SHARD = pa.schema(
     [
         ("id", STR),
         ("image", IMAGE),
+        ("depth", IMAGE),  # nullable, as in RENDER
         ("width", I32),
         ("height", I32),
         ("description", STR),

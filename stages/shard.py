@@ -2,9 +2,11 @@
 
 Output: ``shards/<split>-SSSSS-of-NNNNN.parquet`` (splits ``base`` and ``new``; schema ``schemas.SHARD``)
 and the dataset card ``shards/README.md``. Shards carry Hugging Face ``datasets`` feature metadata, so
-``datasets.load_dataset("parquet", data_dir="shards")`` decodes ``image`` as an Image; pandas/pyarrow read
-them as plain Parquet. The image column is stored uncompressed (it is PNG already). A shard rolls over at
-``shard.max_rows`` rows or ``shard.max_bytes`` bytes of row payload, whichever comes first.
+``datasets.load_dataset("parquet", data_dir="shards")`` decodes ``image`` and ``depth`` as Images (depth: a
+16-bit PNG of uint16 millimetres, mode ``I;16``; null where the render backend gave none); pandas/pyarrow
+read them as plain Parquet. The image and depth columns are stored uncompressed (they are PNG already).
+A shard rolls over at ``shard.max_rows`` rows or ``shard.max_bytes`` bytes of row payload, whichever
+comes first.
 
 Only objects with masks and an LVIS category reach a shard; their grasps and instructions come with them
 (an instruction whose target part has no mask is dropped and counted).
@@ -32,6 +34,7 @@ SOURCES = ("split", "dedup", "render", "ground", "grasp", "filter")
 READ_COLUMNS = {"grasp": ["id", "backend", "model"]}  # the candidates themselves come scored from filter
 SHARD_RE = re.compile(r"^(?P<split>[a-z]+)-(?P<i>\d{5})-of-(?P<n>\d{5})\.parquet$")
 SPLITS = ("base", "new")
+MEDIA_COLUMNS = ("image", "depth")  # already-encoded PNGs: stored uncompressed
 
 
 @dataclass(frozen=True)
@@ -86,6 +89,7 @@ def build_sample(scene: dict, render: dict, ground: dict, filt: dict, split: dic
     row = {
         "id": scene["id"],
         "image": render["image"],
+        "depth": render.get("depth"),
         "width": render["width"],
         "height": render["height"],
         "description": scene["description"],
@@ -108,16 +112,20 @@ def build_sample(scene: dict, render: dict, ground: dict, filt: dict, split: dic
 
 
 def _row_bytes(row: dict) -> int:
-    return len(row["image"]["bytes"]) + sum(len(o["mask"]["counts"]) + sum(len(p["mask"]["counts"]) for p in o["parts"])
-                                            for o in row["objects"]) + 48 * len(row["grasps"]) + 512
+    media = sum(len(row[c]["bytes"]) for c in MEDIA_COLUMNS if row.get(c))
+    return media + sum(len(o["mask"]["counts"]) + sum(len(p["mask"]["counts"]) for p in o["parts"])
+                       for o in row["objects"]) + 48 * len(row["grasps"]) + 512
 
 
 def hf_metadata() -> dict[bytes, bytes]:
-    """Schema metadata that tells ``datasets`` how to decode the columns (image as an Image feature)."""
+    """Schema metadata that tells ``datasets`` how to decode the columns: image and depth as Image features
+    (``datasets`` decodes the 16-bit depth PNG to a PIL image of mode ``I;16`` with the millimetre values
+    intact; a null depth stays None)."""
     import datasets
 
     features = datasets.Features.from_arrow_schema(schemas.SHARD)
     features["image"] = datasets.Image()
+    features["depth"] = datasets.Image()
     return {b"huggingface": json.dumps({"info": {"features": features.to_dict()}}, sort_keys=True).encode()}
 
 
@@ -144,7 +152,7 @@ class ShardWriter:
         if not self.rows:
             return
         path = self.out / f".tmp-{self.split}-{len(self.paths):05d}.parquet"
-        write_parquet(pa.Table.from_pylist(self.rows, schema=self.schema), path, media_columns=("image",),
+        write_parquet(pa.Table.from_pylist(self.rows, schema=self.schema), path, media_columns=MEDIA_COLUMNS,
                       row_group_size=self.config.row_group_rows)
         self.paths.append(path)
         self.rows, self.size = [], 0
@@ -193,6 +201,7 @@ class ShardStage(Stage):
         rejects: list[Reject] = []
         n_in = 0
         remaining = selection.limit
+        scene_backends: set[str] = set()
         version = code_version(("pipeline", "schemas", "stages"))[:12]
         total = sum(stores["split"].manifest(k)["n_out"] for k in chunks)
         bar = progress_bar(total, self.name, enabled=progress)
@@ -208,6 +217,7 @@ class ShardStage(Stage):
                         break
                     remaining -= 1
                 n_in += 1
+                scene_backends.add(tables["dedup"][sid]["backend"])
                 filt = {**tables["filter"][sid], "grasp_backend": tables["grasp"][sid]["backend"],
                         "grasp_model": tables["grasp"][sid]["model"]}
                 row, dropped = build_sample(tables["dedup"][sid], tables["render"][sid], tables["ground"][sid], filt,
@@ -235,7 +245,7 @@ class ShardStage(Stage):
         if n_in != n_out + len(sample_rejects):
             raise AccountingError(f"shard: {n_in} in != {n_out} out + {len(sample_rejects)} rejected")
         categories = json.loads((data_dir / "split" / "categories.json").read_text())["categories"]
-        write_card(out / "README.md", counts, files, self.config, self.run.seed, categories)
+        write_card(out / "README.md", counts, files, self.config, self.run.seed, categories, sorted(scene_backends))
         manifest = {
             "stage": self.name, "chunk": 0, "fingerprint": fp, "n_in": n_in, "n_out": n_out,
             "n_rejected": len(sample_rejects), "files": files, "counts": counts,
@@ -263,7 +273,7 @@ def _shard_field_docs() -> str:
 
 
 def write_card(path: Path, counts: dict[str, int], files: list[str], config: ShardConfig, seed: int,
-               categories: list[dict]) -> None:
+               categories: list[dict], scene_backends: list[str] = ()) -> None:
     """The dataset card: YAML ``configs`` block, counts, how each field decodes, provenance, licence."""
     data_files = "\n".join(f"  - split: {s}\n    path: \"{s}-*.parquet\"" for s in SPLITS if counts.get(s))
     lines = [
@@ -295,6 +305,20 @@ def write_card(path: Path, counts: dict[str, int], files: list[str], config: Sha
         "rest. An image is `base` iff all its objects are of base categories; any new-category object makes",
         "it `new`, so no new-category object appears in a base image and no image is in both splits.",
         "",
+    ]
+    total = sum(counts.values())
+    if "template" in scene_backends:
+        lines += [
+            "Template scenes are drawn from a category partition fixed before generation (`scenes.balance`,",
+            "independent of the run seed): a share of the scenes holds only objects of base-side categories,",
+            "the others exactly one object of a new-side category among base ones. Base categories are then",
+            "several times as frequent as new ones, so the frequency rule above recovers the partition and",
+            "base images stay plentiful; free-text scenes follow the frequency rule alone.",
+            "",
+        ]
+    lines += [
+        f"Shares of images: base {counts.get('base', 0) / max(1, total):.1%}, new {counts.get('new', 0) / max(1, total):.1%}.",
+        "",
         "| side | categories (LVIS v1 name: objects) |",
         "|---|---|",
     ]
@@ -312,6 +336,17 @@ def write_card(path: Path, counts: dict[str, int], files: list[str], config: Sha
         "import pandas as pd",
         "df = pd.read_parquet(\"shards/base-00000-of-00001.parquet\")",
         "```",
+        "",
+        "## Depth",
+        "",
+        "`depth` is a 16-bit single-channel PNG registered with `image`: (H, W) uint16 **millimetres** along",
+        "the optical axis of a pinhole camera looking straight down at the support surface (with the default",
+        "`render.depth` params: 700 mm away at the image centre, tilted by up to 3 degrees, 1.2 mm per pixel on",
+        "the surface at 416 px, 0.5 mm noise), rounded to 1 mm;",
+        "0 means no depth, and the column is null for rows whose render backend gave no depth. `datasets`",
+        "decodes it as an Image of mode `I;16`: `np.array(row[\"depth\"])` is uint16 mm; with cv2:",
+        "`cv2.imdecode(np.frombuffer(b, np.uint8), cv2.IMREAD_UNCHANGED)`. Objects are synthetic solids",
+        "(round parts domed, flat parts slabs, handles raised, stacked in draw order), not measured shapes.",
         "",
         _shard_field_docs(),
         "",
