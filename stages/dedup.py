@@ -154,8 +154,11 @@ class BertScore:
     def f1(self, cand: Encoded, ref: Encoded) -> float:
         from bert_score.utils import greedy_cos_idf
 
-        # greedy_cos_idf normalises its embedding arguments in place: hand it copies
-        _, _, f = greedy_cos_idf(ref.embedding.clone(), ref.mask, ref.idf, cand.embedding.clone(), cand.mask, cand.idf)
+        # greedy_cos_idf normalises its embedding AND idf arguments in place: hand it copies, or a cached
+        # encoding drifts (in the last float bits) with every use, and a resumed run, which uses each
+        # cached scene fewer times, would not give the uninterrupted run's bytes
+        _, _, f = greedy_cos_idf(ref.embedding.clone(), ref.mask, ref.idf.clone(), cand.embedding.clone(), cand.mask,
+                                 cand.idf.clone())
         f = float(f[0])
         if self.baseline is not None:
             f = (f - self.baseline) / (1 - self.baseline)

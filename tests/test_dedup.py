@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+import torch
 
 from stages.dedup import DedupConfig, deduplicate
 
@@ -97,3 +98,18 @@ def test_idf_weighting_reads_every_scene_first(tmp_path):
     s = run_stage(stage, tmp_path, progress=False)
     assert s.n_in == 8 and len(stage._idf_sents) == 8
     assert stage.bert.scorer.idf and len(stage.bert.idf_dict) > 10  # weights over the corpus' word pieces
+
+
+@pytest.mark.slow
+def test_scoring_leaves_cached_encodings_untouched():
+    """bert_score's greedy matching divides its idf and embedding arguments in place; scoring must not
+    change the cached encodings, or a scene's F1 would depend on how often it was used before."""
+    from stages.dedup import BertScore, DedupConfig
+
+    b = BertScore(DedupConfig())
+    a, c = b.encode("A steel knife and a red mug on a wooden table."), b.encode("A fork lies on a marble counter.")
+    before = [t.clone() for t in (a.embedding, a.idf, c.embedding, c.idf)]
+    first = b.f1(a, c)
+    assert [b.f1(a, c) for _ in range(5)] == [first] * 5
+    for t, u in zip(before, (a.embedding, a.idf, c.embedding, c.idf)):
+        assert torch.equal(t, u)
