@@ -4,6 +4,9 @@
     export FORMAT --out DIR                                   shards -> grasp-anything | grasp-anything-pp | jacquard
     check                                                     validate every section of params.yaml
     stages                                                    list stages and their backends
+    convert-weights IN OUT [--trust-pickle] [--spec JSON]     grasp-net checkpoint -> safetensors with its NetSpec
+    train-grasp [--shards DIR] [--out FILE] [--steps N]       train the grasp net on the base split (train_grasp)
+    eval-grasps [--weights FILE ...] [--shards DIR]           base / new / H success, target given, + baselines
 
 A run with ``--limit`` or ``--ids`` is a debug run: it reads the previous stage's full output and writes
 to ``data/_debug/<stage>/`` (or ``--out``), leaving the DVC-tracked outputs alone.
@@ -55,21 +58,123 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--split", nargs="+", default=["base", "new"], choices=["base", "new"])
     sub.add_parser("check", help="validate params.yaml")
     sub.add_parser("stages", help="list stages and backends")
+    w = sub.add_parser("convert-weights", help="grasp-net weights -> safetensors with their NetSpec (what the grasp stage reads)")
+    w.add_argument("src", metavar="IN", help="pickled GR-ConvNet module, torch state dict or safetensors file")
+    w.add_argument("dst", metavar="OUT", help="safetensors file to write")
+    w.add_argument("--trust-pickle", action="store_true",
+                   help="allow unpickling a whole-module checkpoint (restricted to the GR-ConvNet release's globals)")
+    w.add_argument("--spec", help="NetSpec fields as a JSON object (needed for a bare state dict), "
+                                  "e.g. '{\"arch\": \"ggcnn\", \"inputs\": [\"depth\"], \"input_size\": 300}'")
+    t = sub.add_parser("train-grasp", help="train the grasp net on the base split of the shards (params: train_grasp)")
+    t.add_argument("--shards", help="shard directory (default: train_grasp.shards)")
+    t.add_argument("--out", help="weights file to write (default: train_grasp.out)")
+    t.add_argument("--steps", type=int, help="training steps (default: train_grasp.steps)")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
+    v = sub.add_parser("eval-grasps", help="score nets and baselines base-to-new with the target given")
+    v.add_argument("--weights", nargs="*", help="safetensors files (default: evaluate.weights); none: baselines only")
+    v.add_argument("--shards", help="shard directory (default: evaluate.shards)")
+    v.add_argument("--split", nargs="+", default=["base", "new"], choices=["base", "new"])
+    v.add_argument("--limit", type=int, help="only the first N images")
+    v.add_argument("--no-baselines", action="store_true", help="skip min_area_rect and antipodal")
+    v.add_argument("--teacher-per-part", type=int, nargs="+",
+                   help="teacher densities, the first the headline (default: evaluate.teacher_per_part)")
+    v.add_argument("--json", help="also write the result to this JSON file")
+    v.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
+
+
+def _section(params: dict, name: str, cls, source: str, overrides: dict | None = None):
+    from pipeline.config import build
+
+    data = dict(params.get(name) or {})
+    data.update({k: v for k, v in (overrides or {}).items() if v is not None})
+    return build(cls, data, name, source)
+
+
+def _train_grasp(args: argparse.Namespace, params: dict) -> int:
+    from stages import get_stage
+    from stages.grasp.predict import JawRule
+    from stages.grasp.train import TrainConfig, train
+
+    run = make_stage(get_stage("grasp"), params, source=args.params)
+    filt = make_stage(get_stage("filter"), params, source=args.params).config
+    config = _section(params, "train_grasp", TrainConfig, args.params,
+                      {"shards": args.shards, "out": args.out, "steps": args.steps})
+    a = run.config.antipodal
+    _threads()
+    try:
+        record = train(config, run.run.seed, a, filt, JawRule(a.jaw_ratio, a.min_jaw, a.max_jaw),
+                       progress=not args.no_progress)
+    except (FileNotFoundError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    last = record["history"][-1] if record["history"] else {}
+    print(f"train-grasp: {record['steps']} steps, {record['wall_seconds']:.0f} s, peak {record['peak_rss_mb']:.0f} MB, "
+          f"val success {last.get('val_success')} -> {config.out}")
+    return 0
+
+
+def _eval_grasps(args: argparse.Namespace, params: dict) -> int:
+    from stages import get_stage
+    from stages.evaluate import run_evaluation
+    from stages.grasp.evaluation import format_table
+
+    stage = make_stage(get_stage("evaluate"), params, source=args.params)
+    weights = stage.config.weights if args.weights is None else args.weights
+    shards = Path(args.shards or stage.config.shards)
+    if args.limit is not None and args.limit < 1:
+        raise ConfigError(f"--limit must be >= 1, got {args.limit}")
+    _threads()
+    try:
+        result = run_evaluation(shards, weights, stage.run.seed, stage.sections["grasp"], stage.sections["filter"],
+                                baselines=not args.no_baselines, limit=args.limit, splits=args.split,
+                                progress=not args.no_progress,
+                                teacher_per_part=args.teacher_per_part or stage.config.teacher_per_part)
+    except (FileNotFoundError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    if args.json:
+        write_json(result, Path(args.json))
+    print(format_table(result))
+    return 0
+
+
+def _convert_weights(args: argparse.Namespace) -> int:
+    from stages.grasp.weights import WeightsError, convert_weights, spec_from_json
+
+    try:
+        spec = spec_from_json(args.spec) if args.spec else None
+        done = convert_weights(args.src, args.dst, spec, trust_pickle=args.trust_pickle)
+    except (WeightsError, OSError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    print(f"convert-weights: {done.n_tensors} tensors from {done.source} {args.src} -> {done.path}; "
+          f"spec {done.spec.to_metadata()['graspgen.netspec']}")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    from stages import ORDER, get_stage
+    if args.command == "convert-weights":  # needs no params.yaml
+        _threads()
+        return _convert_weights(args)
+    from stages import ORDER, PARAM_SECTIONS, get_stage
 
     try:
         params = load_params(args.params)
-        check_sections(params, ORDER, source=args.params)
+        check_sections(params, PARAM_SECTIONS, source=args.params)
         if args.command == "check":
+            from stages.grasp.train import TrainConfig
+
             for name in ORDER:
                 make_stage(get_stage(name), params, source=args.params)
+            _section(params, "train_grasp", TrainConfig, args.params)
             print(f"{args.params}: ok")
             return 0
+        if args.command == "train-grasp":
+            return _train_grasp(args, params)
+        if args.command == "eval-grasps":
+            return _eval_grasps(args, params)
         if args.command == "export":
             from pipeline.export import export
 

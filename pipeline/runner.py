@@ -90,6 +90,7 @@ class Stage:
     upstream: ClassVar[str | None] = None
     reads: ClassVar[tuple[str, ...]] = ()
     globals_read: ClassVar[tuple[str, ...]] = ()  # which of seed / chunk_size the stage reads (dvc.yaml params)
+    sections_read: ClassVar[tuple[str, ...]] = ()  # other stages' params sections it needs (built into ``sections``)
     chained: ClassVar[bool] = False
     needs_all_inputs: bool = False  # may be a property that depends on the config
     config_cls: ClassVar[type]
@@ -98,9 +99,10 @@ class Stage:
     code: ClassVar[tuple[str, ...]] = ()
     backends: ClassVar[Registry | None] = None
 
-    def __init__(self, config: Any, run: RunParams):
+    def __init__(self, config: Any, run: RunParams, sections: dict[str, Any] | None = None):
         self.config = config
         self.run = run
+        self.sections = dict(sections or {})  # the configs of ``sections_read``, by section name
         self._ready = False
 
     # --- hooks -------------------------------------------------------------------------------------------
@@ -131,12 +133,15 @@ class Stage:
 
     def identity(self) -> dict[str, Any]:
         """What besides the inputs decides this stage's output: code, config, the globals it reads."""
-        return {
+        ident = {
             "stage": self.name,
             "code": code_version(CORE_CODE + self.code),
             "config": to_dict(self.config),
             "globals": {k: getattr(self.run, k) for k in self.globals_read},
         }
+        if self.sections:
+            ident["sections"] = {k: to_dict(v) for k, v in sorted(self.sections.items())}
+        return ident
 
     def ensure_setup(self) -> None:
         if not self._ready:
@@ -202,7 +207,13 @@ def make_stage(stage_cls: type[Stage], params: dict, backend: str | None = None,
             stage_cls.backends.check(name)
         except ValueError as exc:
             raise ConfigError(f"{source}: {stage_cls.name}.backend: {exc}") from None
-    return stage_cls(config, run)
+    sections = {}
+    if stage_cls.sections_read:
+        from stages import get_stage
+
+        for other in stage_cls.sections_read:
+            sections[other] = build(get_stage(other).config_cls, params.get(other), other, source)
+    return stage_cls(config, run, sections)
 
 
 def _to_table(rows: list[dict], schema: pa.Schema, stage: str) -> pa.Table:

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import importlib
 
-ORDER = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard", "report")
+ORDER = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard", "evaluate", "report")
+# params.yaml sections: one per stage, plus those of commands outside the DAG (train-grasp)
+PARAM_SECTIONS = ORDER + ("train_grasp",)
 
 
 def get_stage(name: str):

@@ -76,14 +76,30 @@ def test_load_params_errors(tmp_path):
         load_params(lst)
 
 
-def test_repo_params_are_valid():
+@pytest.mark.parametrize("path", ["params.yaml", "models/graspnet/train-data.yaml"])
+def test_repo_params_are_valid(path):
+    from pipeline.config import build
     from pipeline.runner import make_stage
-    from stages import ORDER, get_stage
+    from stages import ORDER, PARAM_SECTIONS, get_stage
+    from stages.grasp.train import TrainConfig
 
-    params = load_params(ROOT / "params.yaml")
-    check_sections(params, ORDER)
+    params = load_params(ROOT / path)
+    check_sections(params, PARAM_SECTIONS)
     for name in ORDER:
         make_stage(get_stage(name), params)
+    build(TrainConfig, params.get("train_grasp"), "train_grasp")
+
+
+def test_train_grasp_params_fail_naming_the_key():
+    from pipeline.config import build
+    from stages.grasp.train import TrainConfig
+
+    with pytest.raises(ConfigError, match="train_grasp.stpes: unknown key"):
+        build(TrainConfig, {"stpes": 3}, "train_grasp")
+    with pytest.raises(ConfigError, match="train_grasp.input_size: must be divisible by 4"):
+        build(TrainConfig, {"input_size": 30}, "train_grasp")
+    with pytest.raises(ConfigError, match="train_grasp.inputs: inputs must be"):
+        build(TrainConfig, {"inputs": ["mask", "rgb"]}, "train_grasp")
 
 
 def _cli(tmp_path, params_text, *args):

@@ -12,19 +12,28 @@ DVC = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
 
 
 def test_every_stage_is_in_the_dag_in_order():
-    assert list(DVC) == list(ORDER)
+    assert list(DVC) == [*ORDER, "train_grasp"]
+
+
+def test_training_stage_is_frozen_and_produces_the_weights_the_grasp_stage_reads():
+    train = DVC["train_grasp"]
+    assert train["frozen"] is True  # dvc repro never retrains; the weights are committed
+    weights = "models/graspnet/graspnet.safetensors"
+    assert {weights: {"cache": False}} in train["outs"]
+    assert weights in DVC["grasp"]["deps"] and weights in DVC["evaluate"]["deps"]
+    assert train["cmd"] == "python -m pipeline --params models/graspnet/train-data.yaml train-grasp"
 
 
 def test_cmd_params_and_deps_match_the_stage_declarations():
     for name in ORDER:
         cls, entry = get_stage(name), DVC[name]
         assert entry["cmd"] == f"python -m pipeline run {name}", name
-        assert entry["params"] == [*cls.globals_read, name], name
+        assert entry["params"] == [*cls.globals_read, name, *cls.sections_read], name
         deps = set(entry["deps"])
         code = set(CORE_CODE) | set(cls.code) | {"stages/__init__.py", f"stages/{name}" if (ROOT / "stages" / name).is_dir() else f"stages/{name}.py"}
         assert code <= deps, f"{name}: code deps missing from dvc.yaml: {sorted(code - deps)}"
         data = {d for d in deps if d.startswith("data/")}
-        if name not in ("shard", "report"):
+        if name not in ("shard", "evaluate", "report"):
             wanted = {f"data/{s}" for s in ((cls.upstream,) if cls.upstream else ()) + cls.reads}
             assert data == wanted, f"{name}: data deps {sorted(data)} != {sorted(wanted)}"
         for dep in deps - data:
@@ -35,7 +44,8 @@ def test_shard_and_report_depend_on_every_stage_output():
     from stages.shard import SOURCES
 
     assert {f"data/{s}" for s in SOURCES} <= set(DVC["shard"]["deps"])
-    assert {f"data/{s}" for s in ORDER if s not in ("shard", "report")} | {"data/shard"} <= set(DVC["report"]["deps"])
+    assert {f"data/{s}" for s in ORDER if s != "report"} <= set(DVC["report"]["deps"])
+    assert {"shards", "data/shard"} <= set(DVC["evaluate"]["deps"])
 
 
 def test_dvc_config_turns_off_analytics_and_update_checks():

@@ -30,6 +30,7 @@ def _params(root: Path, num_scenes=16, chunk_size=4, seed=5) -> Path:
     p.write_text(
         f"seed: {seed}\nchunk_size: {chunk_size}\nscenes:\n  num_scenes: {num_scenes}\n"
         f"shard:\n  out_dir: {root / 'shards'}\n  max_rows: 5\n"
+        f"evaluate:\n  shards: {root / 'shards'}\n"
         f"report:\n  metrics: {root / 'metrics.json'}\n  timings: {root / 'timings.json'}\n"
     )
     return p
@@ -122,7 +123,11 @@ def test_stored_torque_matches_the_per_grasp_reference(run_a):
                 ref = torque_surrogate_reference(mask, arr)
                 got = np.array([g["torque"] for g in gs])
                 np.testing.assert_allclose(got, ref, rtol=1e-9, atol=1e-6)
-                assert [g["positive"] for g in gs] == list(ref > 0)
+                # T~ decides first (negative_reason "torque" iff T~ <= 0); the cleaning checks (ownership,
+                # jaw collision) may only turn T~-positive grasps negative
+                reasons = [g["negative_reason"] for g in gs]
+                assert [r == "torque" for r in reasons] == list(ref <= 0)
+                assert [g["positive"] for g in gs] == [r is None for r in reasons]
                 checked += len(gs)
     assert checked > 50
 
@@ -131,7 +136,7 @@ def test_two_runs_give_identical_bytes_and_a_rerun_recomputes_nothing(run_a, tmp
     run_all(tmp_path / "b")
     a, b = _tree_bytes(run_a / "shards"), _tree_bytes(tmp_path / "b" / "shards")
     assert a.keys() == b.keys() and a == b
-    for stage in ORDER[:-2]:
+    for stage in ORDER[: ORDER.index("shard")]:  # the sinks' ledgers name their (different) output paths
         assert _tree_bytes(run_a / "data" / stage) == _tree_bytes(tmp_path / "b" / "data" / stage), stage
     assert (run_a / "metrics.json").read_bytes() == (tmp_path / "b" / "metrics.json").read_bytes()
     before = _tree_bytes(tmp_path / "b" / "data")
@@ -182,7 +187,7 @@ def test_every_stage_runs_alone_on_a_few_samples(run_a, stage, capsys):
     if stage != "report":
         assert line.startswith(f"{stage}: 3 in, "), line
         assert "_debug" in line  # a debug run leaves the tracked outputs alone
-    if stage not in ("shard", "report"):
+    if stage not in ("shard", "evaluate", "report"):
         store_dir = run_a / "data" / "_debug" / stage
         assert sum(json.loads(p.read_text())["n_in"] for p in store_dir.glob("chunk-*.json")) == 3
 

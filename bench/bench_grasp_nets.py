@@ -1,0 +1,87 @@
+"""Grasp-net speed: inference images/s for each net and training seconds per step, on this CPU (and on a
+GPU when one is present).
+
+    OMP_NUM_THREADS=1 .venv/bin/python bench/bench_grasp_nets.py [--threads 1] [--repeats 20]
+
+Nets, at the input each is used with: the project's net (GR-ConvNet topology, 16 channels, 96 px, RGB +
+target mask: ``models/graspnet/``), GR-ConvNet 16 channels at 224 px RGB-D (the Cornell release's shape),
+GR-ConvNet 32 channels at 224 px, and GG-CNN at 300 px depth. Weights are random (speed does not depend
+on them). One training step = forward + backward + Adam on a batch, with the project's loss. All nets run
+one after another in this one process, so their ratios are comparable; absolute figures move with the
+machine's load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import torch
+
+from stages.grasp.netspec import NetSpec
+
+NETS = {
+    "graspnet (grconvnet3 c16, 96 px, rgb+mask)": NetSpec(),
+    "grconvnet3 c16, 224 px, rgb-d": NetSpec(inputs=("depth", "rgb"), channel_size=16, input_size=224),
+    "grconvnet3 c32, 224 px, rgb-d": NetSpec(inputs=("depth", "rgb"), channel_size=32, input_size=224),
+    "ggcnn, 300 px, depth": NetSpec(arch="ggcnn", inputs=("depth",), input_size=300),
+}
+
+
+def _time(fn, repeats: int, sync=lambda: None) -> float:
+    fn()  # warm-up
+    sync()
+    t0 = time.perf_counter()
+    for _ in range(repeats):
+        fn()
+    sync()
+    return (time.perf_counter() - t0) / repeats
+
+
+def bench(device: str, repeats: int, batch: int, train_batch: int) -> None:
+    from stages.grasp.train import grasp_loss
+
+    sync = torch.cuda.synchronize if device == "cuda" else (lambda: None)
+    for name, spec in NETS.items():
+        torch.manual_seed(0)
+        net = spec.build().to(device).eval()
+        x = torch.randn(batch, spec.in_channels, spec.input_size, spec.input_size, device=device)
+        with torch.inference_mode():
+            per_batch = _time(lambda: net(x), repeats, sync)
+        net.train()
+        opt = torch.optim.Adam(net.parameters(), 1e-3)
+        xt = torch.randn(train_batch, spec.in_channels, spec.input_size, spec.input_size, device=device)
+        target = torch.zeros(train_batch, 5, spec.input_size, spec.input_size, device=device)
+        target[:, 0, 40:50, 40:50] = 1.0
+        target[:, 4, 30:60, 30:60] = 1.0
+
+        def step():
+            loss, _ = grasp_loss(net(xt), target)
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+
+        per_step = _time(step, max(2, repeats // 4), sync)
+        print(f"{device:4s} {name:44s} inference {batch / per_batch:8.1f} images/s (batch {batch})   "
+              f"train {per_step:7.3f} s/step (batch {train_batch})")
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--repeats", type=int, default=20)
+    p.add_argument("--batch", type=int, default=8, help="inference batch")
+    p.add_argument("--train-batch", type=int, default=32)
+    args = p.parse_args()
+    torch.set_num_threads(args.threads)
+    print(f"torch {torch.__version__}, {args.threads} CPU thread(s)")
+    bench("cpu", args.repeats, args.batch, args.train_batch)
+    if torch.cuda.is_available():
+        print(f"GPU: {torch.cuda.get_device_name(0)}")
+        bench("cuda", args.repeats * 5, args.batch * 8, args.train_batch)
+    else:
+        print("cuda -: no GPU on this machine (run the same command where one is to get the GPU line)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,107 @@
+"""Stage evaluate: base-to-new grasp success of the configured nets and baselines on the shards.
+
+Runs :func:`stages.grasp.evaluation.evaluate` (target given, teacher grasps from the true masks) on the
+shards the shard stage wrote, for each weights file in ``evaluate.weights`` and, with
+``evaluate.baselines``, the minimum-area-rectangle and antipodal baselines. The teacher uses the
+``grasp.antipodal`` and ``filter`` sections, as the grasp and filter stages do. The result goes to
+``<data>/evaluate/grasp_eval.json``; the report stage copies it into ``metrics.json``. The same result is
+printed by ``python -m pipeline eval-grasps``, which takes any weights on any shards.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from pipeline.config import require
+from pipeline.runner import MissingInputError, RunSummary, Selection, Stage, debug_root
+from pipeline.store import ChunkStore, fingerprint, write_json
+import schemas
+
+RESULT = "grasp_eval.json"
+
+
+@dataclass(frozen=True)
+class EvaluateConfig:
+    shards: str = "shards"  # the shard stage's out_dir
+    weights: tuple[str, ...] = ("models/graspnet/graspnet.safetensors",)
+    baselines: bool = True
+    teacher_per_part: tuple[int, ...] = (16, 6)  # teacher densities; the first is the headline
+
+    def __post_init__(self) -> None:
+        require(len(set(self.weights)) == len(self.weights), "weights", "lists a file twice")
+        require(len(self.teacher_per_part) >= 1 and all(1 <= d <= 1000 for d in self.teacher_per_part),
+                "teacher_per_part", "needs one or more values in [1, 1000]")
+
+
+def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config, baselines: bool = True,
+                   limit: int | None = None, splits=("base", "new"), progress: bool = True,
+                   teacher_per_part=(16, 6)) -> dict:
+    """Load the methods and score them on the shards (what the stage and ``eval-grasps`` both run)."""
+    from itertools import islice
+
+    from pipeline.export import shard_rows
+    from pipeline.runner import progress_bar
+    from stages.grasp import weights_path
+    from stages.grasp.evaluation import evaluate, load_methods
+
+    paths = [weights_path(w) for w in weights]
+    missing = [str(p) for p in paths if not p.exists()]
+    if missing:
+        raise FileNotFoundError(f"evaluate: weights not found: {', '.join(missing)}")
+    methods = load_methods(paths, grasp_config.antipodal, seed, baselines)
+    rows = shard_rows(Path(shards), splits)
+    if limit is not None:
+        rows = islice(rows, limit)
+    bar = progress_bar(limit, "evaluate", enabled=progress)
+    result = evaluate(rows, methods, seed, grasp_config.antipodal, filter_config, teacher_per_part,
+                      progress=bar.update)
+    bar.close()
+    result["weights"] = {p.stem: str(w) for p, w in zip(paths, weights)}
+    result["protocol"] = ("target given: one grasp per (image, object), success iff IoU > 0.25 and angle "
+                          "difference < 30 deg with a teacher grasp (cleaned T~-positive antipodal grasps on "
+                          "the true masks, teacher_per_part candidates per part); base/new by the object's "
+                          "LVIS category")
+    return result
+
+
+class EvaluateStage(Stage):
+    name = "evaluate"
+    globals_read = ("seed",)
+    sections_read = ("grasp", "filter")
+    config_cls = EvaluateConfig
+    schema = schemas.REJECTS
+    code = ("stages/__init__.py", "stages/evaluate.py", "stages/grasp", "stages/filter", "stages/render")
+    sink = True
+
+    def run_sink(self, data_dir: Path, out_dir: Path | None, selection: Selection, progress: bool = True) -> RunSummary:
+        from stages.grasp import file_digest, weights_path
+
+        t0 = time.perf_counter()
+        data_dir = Path(data_dir)
+        out = Path(out_dir) if out_dir else (debug_root(data_dir) if selection.active else data_dir) / self.name
+        shard_manifest = ChunkStore(data_dir / "shard").manifest(0)
+        if shard_manifest is None:
+            raise MissingInputError(f"evaluate: no shard ledger in {data_dir / 'shard'} — run the 'shard' stage first")
+        digests = {w: file_digest(weights_path(w)) if weights_path(w).exists() else None for w in self.config.weights}
+        fp = fingerprint({**self.identity(), "shards": shard_manifest["fingerprint"], "weights": digests,
+                          "selection": selection.as_dict()})
+        summary = RunSummary(self.name, out / RESULT)
+        path = out / RESULT
+        if path.exists() and json.loads(path.read_text()).get("fingerprint") == fp:
+            summary.chunks = summary.chunks_skipped = 1
+        else:
+            result = run_evaluation(Path(self.config.shards), self.config.weights, self.run.seed, self.sections["grasp"],
+                                    self.sections["filter"], self.config.baselines, limit=selection.limit,
+                                    progress=progress, teacher_per_part=self.config.teacher_per_part)
+            write_json({"fingerprint": fp, "config": asdict(self.config), **result}, path)
+            summary.chunks = 1
+        result = json.loads(path.read_text())
+        summary.n_in = summary.n_out = result["objects"]["rows"]
+        summary.seconds = time.perf_counter() - t0
+        return summary
+
+
+STAGE = EvaluateStage

@@ -1,0 +1,125 @@
+"""Running a generative grasp net on targets of an image: crop, preprocess, forward, decode, map back.
+
+A :class:`Target` is a region the net must grasp (an object or a part mask), the box its crop is cut
+around (the object's box, for a part too, so the net sees the part in its object's context) and the
+object's parts (for nets that read the part map). Every net — the
+project's own, GR-ConvNet or GG-CNN releases — runs through :class:`NetPredictor`; only its
+:class:`~stages.grasp.netspec.NetSpec` differs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from stages.grasp.decode import decode_maps
+from stages.grasp.geometry import CropFrame, target_frame
+from stages.grasp.netspec import NetSpec, net_input, part_map
+
+
+@dataclass
+class Target:
+    mask: np.ndarray  # (H, W) bool: where the grasp must be
+    bbox: tuple  # XYXY pixel edges of the context (the object's box)
+    parts: list[tuple[int, np.ndarray]] | None = None  # the object's (part_index, mask) pairs
+
+
+@dataclass(frozen=True)
+class JawRule:
+    """Jaw size from the opening, in image pixels: ``h = clip(ratio * w, min_jaw, max_jaw)`` (the
+    antipodal teacher's rule, so predicted and teacher rectangles have the same shape)."""
+
+    ratio: float = 0.5
+    min_jaw: float = 4.0
+    max_jaw: float = 40.0
+
+    def apply(self, rects: np.ndarray) -> np.ndarray:
+        out = np.array(rects, np.float64, copy=True).reshape(-1, 5)
+        out[:, 3] = np.clip(self.ratio * out[:, 2], self.min_jaw, self.max_jaw)
+        return out
+
+
+def frame_for(spec: NetSpec, bbox_xyxy, **aug) -> CropFrame:
+    """The net-input crop around a context box, as the spec was trained with."""
+    return target_frame(bbox_xyxy, spec.input_size, spec.crop_margin, spec.crop_pad, spec.min_crop, **aug)
+
+
+def crop_input(spec: NetSpec, frame: CropFrame, image: np.ndarray | None, depth_mm: np.ndarray | None,
+               target: Target | None) -> tuple[np.ndarray, np.ndarray | None]:
+    """(C, N, N) float32 net input and the (N, N) bool target mask in the crop (None without a target).
+
+    A target too small to survive the nearest-neighbour warp keeps one pixel at its centroid."""
+    rgb = frame.warp(image) if "rgb" in spec.inputs else None
+    depth = None
+    if "depth" in spec.inputs:
+        if depth_mm is None:
+            raise ValueError("this grasp net reads depth, but the sample has none (render with depth enabled)")
+        depth = frame.warp(np.asarray(depth_mm, np.float32) / 1000.0, border="replicate")
+    crop_mask = parts = None
+    if target is not None:
+        crop_mask = frame.warp(np.asarray(target.mask, bool), nearest=True)
+        if not crop_mask.any():
+            ys, xs = np.nonzero(target.mask)
+            if len(xs):
+                u, v = np.round(frame.points_to_crop([[xs.mean(), ys.mean()]])[0]).astype(int)
+                if 0 <= u < spec.input_size and 0 <= v < spec.input_size:
+                    crop_mask[v, u] = True
+        if "parts" in spec.inputs:
+            if target.parts is None:
+                raise ValueError("this grasp net reads the object's part map, but the target has no parts")
+            parts = frame.warp(part_map(target.parts, target.mask.shape), nearest=True)
+    return net_input(spec, rgb, depth, crop_mask, parts), crop_mask
+
+
+class NetPredictor:
+    """Grasps from a net for targets of one image.
+
+    Args:
+        net: a torch module returning ``(q, cos, sin, width)`` maps (eval mode).
+        spec: its :class:`NetSpec`.
+        jaw: the jaw-size rule applied in image pixels.
+        sigma_q, min_distance, average_sigma: decoder settings (:func:`stages.grasp.decode.decode_maps`),
+            in input pixels.
+    """
+
+    def __init__(self, net, spec: NetSpec, jaw: JawRule = JawRule(), sigma_q: float = 1.0, min_distance: int = 3,
+                 batch_size: int = 32, average_sigma: float = 2.0):
+        self.net, self.spec, self.jaw = net, spec, jaw
+        self.sigma_q, self.min_distance, self.batch_size = sigma_q, min_distance, batch_size
+        self.average_sigma = average_sigma
+
+    def maps(self, x: np.ndarray) -> np.ndarray:
+        """(B, C, N, N) inputs -> (B, 4, N, N) maps (q, cos, sin, width) as float32 numpy."""
+        import torch
+
+        outs = []
+        with torch.inference_mode():
+            for s in range(0, len(x), self.batch_size):
+                q, c, si, w = self.net(torch.from_numpy(np.ascontiguousarray(x[s:s + self.batch_size])))
+                if self.spec.q_logits:
+                    q = torch.sigmoid(q)
+                outs.append(torch.cat([q, c, si, w], dim=1).numpy())
+        return np.concatenate(outs) if outs else np.zeros((0, 4, self.spec.input_size, self.spec.input_size), np.float32)
+
+    def predict(self, image: np.ndarray, depth_mm: np.ndarray | None, targets: list[Target],
+                k: int = 1) -> list[tuple[np.ndarray, np.ndarray]]:
+        """For each target: the ``k`` best grasps on it as ((K, 5) rectangles in image pixels, (K,)
+        qualities), best first."""
+        if not targets:
+            return []
+        frames, inputs, masks = [], [], []
+        for target in targets:
+            frame = frame_for(self.spec, target.bbox)
+            x, m = crop_input(self.spec, frame, image, depth_mm, target)
+            frames.append(frame)
+            inputs.append(x)
+            masks.append(m)
+        maps = self.maps(np.stack(inputs))
+        out = []
+        for frame, m, mp in zip(frames, masks, maps):
+            rects, scores = decode_maps(mp[0], mp[1], mp[2], mp[3], self.spec.width_scale, mask=m, k=k,
+                                        angle_sign=self.spec.angle_sign, sigma_q=self.sigma_q,
+                                        min_distance=self.min_distance, average_sigma=self.average_sigma)
+            out.append((self.jaw.apply(frame.to_image(rects)), scores))
+        return out

@@ -1,0 +1,163 @@
+"""Training, evaluation and the teacher on tiny shards made by the pipeline itself."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pipeline.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+pytestmark = pytest.mark.slow
+
+TINY_TRAIN = ("train_grasp:\n  steps: 6\n  epoch_steps: 2\n  batch_size: 4\n  input_size: 32\n  channel_size: 4\n"
+              "  threads: 1\n  max_val_objects: 6\n  val_fraction: 0.3\n")
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    """A 12-scene run up to the shards, labelled by the antipodal backend (no weights needed)."""
+    root = tmp_path_factory.mktemp("tiny")
+    params = root / "params.yaml"
+    params.write_text(
+        f"seed: 3\nchunk_size: 6\nscenes:\n  num_scenes: 12\ngrasp:\n  backend: antipodal\n"
+        f"shard:\n  out_dir: {root / 'shards'}\n"
+        f"evaluate:\n  shards: {root / 'shards'}\n  weights: []\n"
+        + TINY_TRAIN + f"  shards: {root / 'shards'}\n  out: {root / 'w.safetensors'}\n  work_dir: {root / 'work'}\n")
+    for stage in ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard"):
+        assert main(["--params", str(params), "run", stage, "--data", str(root / "data"), "--no-progress"]) == 0
+    return root
+
+
+def _train(tiny, tag, extra=()):
+    out = tiny / f"{tag}.safetensors"
+    work = tiny / f"work-{tag}"
+    rc = main(["--params", str(tiny / "params.yaml"), "train-grasp", "--out", str(out), "--no-progress", *extra])
+    return rc, out, work
+
+
+def _params_with_work(tiny, tag):
+    p = tiny / f"params-{tag}.yaml"
+    p.write_text((tiny / "params.yaml").read_text().replace(str(tiny / "work"), str(tiny / f"work-{tag}")))
+    return p
+
+
+def test_teacher_grasps_are_clean_positives_on_their_own_part(tiny):
+    from pipeline.export import shard_rows
+    from stages.filter import FilterConfig
+    from stages.filter.cleaning import jaw_collision, owned
+    from stages.filter.torque import torque_surrogate
+    from stages.grasp.antipodal import AntipodalParams
+    from stages.grasp.teacher import scene_targets
+
+    n = 0
+    for row in shard_rows(tiny / "shards"):
+        t = scene_targets(row, 3, AntipodalParams(), FilterConfig())
+        union = np.zeros_like(t.objects[0].mask)
+        for o in t.objects:
+            union |= o.mask
+        for o in t.objects:
+            for p in o.parts:
+                if not len(p.teacher):
+                    continue
+                assert (torque_surrogate(p.mask, p.teacher) > 0).all()
+                assert owned(p.teacher, p.mask, union & ~o.mask).all()
+                assert not jaw_collision(p.teacher, union, 4.0, 0.05).any()
+                n += len(p.teacher)
+        # the same row gives the same teacher (its own generators, not the grasp stage's)
+        again = scene_targets(row, 3, AntipodalParams(), FilterConfig(), with_image=False)
+        assert all(np.array_equal(a.teacher, b.teacher) for a, b in zip(t.objects, again.objects))
+    assert n > 20
+
+
+def test_two_seeded_runs_give_identical_weights(tiny):
+    rc1, a, _ = _train(tiny, "a", ["--steps", "4"])
+    p = _params_with_work(tiny, "b")
+    rc2 = main(["--params", str(p), "train-grasp", "--out", str(tiny / "b.safetensors"), "--steps", "4", "--no-progress"])
+    assert rc1 == rc2 == 0
+    assert a.read_bytes() == (tiny / "b.safetensors").read_bytes()
+    record = json.loads(a.with_suffix(".json").read_text())
+    assert record["steps"] == 4 and [h["step"] for h in record["history"]] == [2, 4]
+    assert record["data"]["val_images"] > 0 and record["data"]["train_images"] > 0
+
+
+def test_a_killed_run_resumes_to_the_uninterrupted_weights(tiny):
+    p_clean = _params_with_work(tiny, "clean")
+    assert main(["--params", str(p_clean), "train-grasp", "--out", str(tiny / "clean.safetensors"), "--no-progress"]) == 0
+
+    p_kill = _params_with_work(tiny, "kill")
+    ckpt = tiny / "work-kill" / "last.pt"
+    cmd = [sys.executable, "-m", "pipeline", "--params", str(p_kill), "train-grasp", "--out",
+           str(tiny / "kill.safetensors"), "--no-progress", "--steps", "6"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env={**os.environ, "OMP_NUM_THREADS": "1"})
+    deadline = time.monotonic() + 240
+    while not ckpt.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert ckpt.exists(), "the run ended before its first checkpoint"
+    assert not (tiny / "kill.safetensors").exists()
+    assert main(["--params", str(p_kill), "train-grasp", "--out", str(tiny / "kill.safetensors"), "--no-progress"]) == 0
+    assert (tiny / "kill.safetensors").read_bytes() == (tiny / "clean.safetensors").read_bytes()
+
+
+def test_evaluation_scores_known_answers(tiny):
+    """An oracle (a teacher grasp) always succeeds; the same grasp moved off the image never does."""
+    from pipeline.export import shard_rows
+    from stages.filter import FilterConfig
+    from stages.grasp.antipodal import AntipodalParams
+    from stages.grasp.evaluation import evaluate
+
+    def oracle(scene):  # methods see every object; those without a teacher grasp are not scored
+        return [(o.teacher[0], 1.0) if len(o.teacher) else (None, None) for o in scene.objects]
+
+    def turned(scene):
+        out = []
+        for o in scene.objects:
+            g = o.teacher[0].copy() if len(o.teacher) else np.zeros(5)
+            g[0] += 1000.0
+            out.append((g, 0.5))
+        return out
+
+    def nothing(scene):
+        return [(None, None) for _ in scene.objects]
+
+    res = evaluate(shard_rows(tiny / "shards"), {"oracle": oracle, "turned": turned, "nothing": nothing}, 3,
+                   AntipodalParams(), FilterConfig())
+    counts, m = res["objects"], res["methods"]
+    assert counts["objects"] == counts["base"] + counts["new"] > 0 and counts["rows"] == 12
+    assert m["oracle"]["scene"] == 1.0 and m["turned"]["scene"] == 0.0 and m["nothing"]["scene"] == 0.0
+    for side in ("base", "new"):
+        if counts[side]:
+            assert m["oracle"][side] == 1.0 and m["turned"][side] == 0.0 and m["nothing"][side] == 0.0
+    if counts["base"] and counts["new"]:
+        assert m["oracle"]["H"] == 1.0 and m["turned"]["H"] == 0.0
+
+
+def test_eval_grasps_command_prints_every_method(tiny, capsys):
+    assert (tiny / "a.safetensors").exists() or _train(tiny, "a", ["--steps", "4"])[0] == 0
+    out_json = tiny / "eval.json"
+    rc = main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", str(tiny / "a.safetensors"),
+               "--json", str(out_json), "--no-progress"])
+    assert rc == 0
+    text = capsys.readouterr().out
+    for name in ("a", "min_area_rect", "antipodal"):
+        assert sum(line.strip().startswith(name + " ") for line in text.splitlines()) == 2, text  # two teachers
+    assert "teacher: 16 antipodal candidates per part, cleaned (headline)" in text
+    result = json.loads(out_json.read_text())
+    assert set(result["methods"]) == {"a", "min_area_rect", "antipodal"}
+    assert set(result["by_teacher"]) == {"16", "6"} and result["teacher_per_part"] == 16
+    assert result["methods"] == result["by_teacher"]["16"]["methods"]
+    for r in result["methods"].values():
+        assert r["images"] == result["objects"]["images"]
+        assert all(v is None or 0.0 <= v <= 1.0 for v in (r["base"], r["new"], r["H"], r["scene"]))
+    assert main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", str(tiny / "nope.safetensors")]) == 1
