@@ -11,7 +11,7 @@ export HF_HUB_OFFLINE := 1
 export TOKENIZERS_PARALLELISM := false
 export PATH := $(CURDIR)/$(BIN):$(PATH)
 
-.PHONY: install repro test test-fast bench clean
+.PHONY: install repro test test-fast bench clean train-data train-grasp
 
 $(STAMP): pyproject.toml requirements.lock
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -31,6 +31,17 @@ test-fast: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/bench_torque.py
+	$(BIN)/python bench/bench_grasp_nets.py
+
+# The grasp net's training data: a separate 2,000-scene run (seed 7, antipodal labels) into data/train/.
+TRAIN_PARAMS := models/graspnet/train-data.yaml
+train-data: $(STAMP)
+	for s in scenes dedup render ground grasp filter split shard; do \
+	  $(BIN)/python -m pipeline --params $(TRAIN_PARAMS) run $$s --data data/train || exit 1; done
+
+# Retrain the shipped net (about 25 minutes on 2 cores; resumes after a kill). Writes models/graspnet/.
+train-grasp: train-data
+	OMP_NUM_THREADS=2 $(BIN)/python -m pipeline --params $(TRAIN_PARAMS) train-grasp
 
 clean:
 	rm -rf data shards metrics.json timings.json

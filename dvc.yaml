@@ -30,7 +30,7 @@ stages:
       - data/ground: {persist: true, cache: false}
   grasp:
     cmd: python -m pipeline run grasp
-    deps: [pipeline, schemas, stages/__init__.py, stages/grasp, data/ground]
+    deps: [pipeline, schemas, stages/__init__.py, stages/grasp, stages/filter, stages/render, models/graspnet/graspnet.safetensors, data/ground, data/render]
     params: [seed, grasp]
     outs:
       - data/grasp: {persist: true, cache: false}
@@ -53,11 +53,26 @@ stages:
     outs:
       - shards
       - data/shard: {persist: true, cache: false}
+  evaluate:
+    cmd: python -m pipeline run evaluate
+    deps: [pipeline, schemas, stages/__init__.py, stages/evaluate.py, stages/grasp, stages/filter, stages/render, models/graspnet/graspnet.safetensors, shards, data/shard]
+    params: [seed, evaluate, grasp, filter]
+    outs:
+      - data/evaluate: {cache: false}
   report:
     cmd: python -m pipeline run report
-    deps: [pipeline, schemas, stages/__init__.py, stages/report.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard]
+    deps: [pipeline, schemas, stages/__init__.py, stages/report.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard, data/evaluate]
     params: [report]
     metrics:
       - metrics.json: {cache: false}
     outs:
       - timings.json: {cache: false}
+  # Trains the project's grasp net (about 25 minutes on 2 cores). Frozen: `dvc repro` never runs it; the
+  # shipped weights are committed. To retrain: make train-grasp (README, "Training the grasp net").
+  train_grasp:
+    cmd: python -m pipeline --params models/graspnet/train-data.yaml train-grasp
+    frozen: true
+    deps: [pipeline, schemas, stages/__init__.py, stages/grasp, stages/filter, stages/render, models/graspnet/train-data.yaml, data/train/shards]
+    outs:
+      - models/graspnet/graspnet.safetensors: {cache: false}
+      - models/graspnet/graspnet.json: {cache: false}

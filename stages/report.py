@@ -122,7 +122,8 @@ def _grasp_eval(data_dir: Path) -> dict | None:
     if not path.exists():
         return None
     result = json.loads(path.read_text())
-    return {k: result[k] for k in ("protocol", "objects", "methods", "weights") if k in result}
+    return {k: result[k] for k in ("protocol", "teacher_per_part", "objects", "methods", "by_teacher", "weights")
+            if k in result}
 
 
 def build_metrics(data_dir: Path) -> dict:

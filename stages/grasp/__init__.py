@@ -41,7 +41,7 @@ BACKEND_OF_ARCH = {"grconvnet3": "grconvnet", "ggcnn": "ggcnn"}
 class NetParams:
     weights: str = DEFAULT_WEIGHTS  # safetensors with a NetSpec (convert others: python -m pipeline convert-weights)
     per_part: int = 6  # candidates per part: the best of the quality map inside the part, spaced out
-    min_distance: int = 3  # between two grasps of a part (suppression window), net-input pixels
+    min_distance: int = 2  # between two grasps of a part (suppression window), net-input pixels
     sigma_q: float = 1.0  # Gaussian smoothing of the quality map, net-input pixels
     average_sigma: float = 2.0  # angle and width: quality-weighted average around the peak, net-input pixels
     jaw_ratio: float = 0.5  # jaw size h = clip(jaw_ratio * w, min_jaw, max_jaw), image pixels

@@ -64,30 +64,40 @@ def decode_maps(q: np.ndarray, cos2: np.ndarray, sin2: np.ndarray, width: np.nda
     """The ``k`` best grasps of a set of maps: (K, 5) rectangles (cx, cy, w, h, theta_deg) in map pixels
     and (K,) qualities, best first (K <= k).
 
-    ``q`` is smoothed with a Gaussian of ``sigma_q`` px (0: none); the grasps are then picked greedily,
-    best quality first, inside ``mask`` (the target; None = everywhere) and where ``q >= threshold`` when
-    given, each at least ``min_distance`` px (in x or y) from those picked before: non-maximum suppression,
-    so a long part yields several grasps along it and a non-empty mask always at least one. With
-    ``average_sigma`` > 0 the angle and width at a pick are the quality-weighted Gaussian averages (that
-    sigma, px) of cos, sin and width around it, which steadies them where neighbouring pixels disagree."""
+    ``q`` is smoothed with a Gaussian of ``sigma_q`` px (0: none). Grasps are picked inside ``mask`` (the
+    target; None = everywhere), where ``q >= threshold`` when given, best quality first, each at least
+    ``min_distance`` px (in x or y) from those picked before: first among the local maxima of the quality
+    (in a window of ``2 * min_distance + 1`` px, flat ground excluded), then, when there are fewer than
+    ``k`` of them, among the remaining pixels (non-maximum suppression), so a long part yields several
+    grasps along it and a non-empty mask always at least one; the picks are returned best first. With ``average_sigma`` > 0 the angle and width at a pick are the
+    quality-weighted Gaussian averages (that sigma, px) of cos, sin and width around it, which steadies
+    them where neighbouring pixels disagree."""
     q = np.asarray(q, np.float32)
     qs = ndimage.gaussian_filter(q, sigma_q, mode="nearest") if sigma_q > 0 else q
     allowed = np.ones(q.shape, bool) if mask is None else np.asarray(mask, bool)
     if threshold is not None:
         allowed = allowed & (qs >= threshold)
-    free = np.where(allowed, qs, -np.inf)
+    window = 2 * min_distance + 1
+    peaks = ((qs == ndimage.maximum_filter(qs, size=window, mode="nearest"))
+             & (qs > ndimage.minimum_filter(qs, size=window, mode="nearest")) & allowed)  # not flat ground
     ys, xs = [], []
-    for _ in range(k):
-        i = int(np.argmax(free))  # first in raster order among ties
-        y, x = divmod(i, free.shape[1])
-        if not np.isfinite(free[y, x]):
-            break
-        ys.append(y)
-        xs.append(x)
-        free[max(0, y - min_distance):y + min_distance + 1, max(0, x - min_distance):x + min_distance + 1] = -np.inf
+    for pool in (peaks, allowed):
+        free = np.where(pool, qs, -np.inf)
+        for y, x in zip(ys, xs):  # suppress around the picks so far
+            free[max(0, y - min_distance):y + min_distance + 1, max(0, x - min_distance):x + min_distance + 1] = -np.inf
+        while len(ys) < k:
+            i = int(np.argmax(free))  # first in raster order among ties
+            y, x = divmod(i, free.shape[1])
+            if not np.isfinite(free[y, x]):
+                break
+            ys.append(y)
+            xs.append(x)
+            free[max(0, y - min_distance):y + min_distance + 1, max(0, x - min_distance):x + min_distance + 1] = -np.inf
     if not ys:
         return np.zeros((0, 5)), np.zeros((0,), np.float32)
     ys, xs = np.array(ys), np.array(xs)
+    order = np.argsort(-qs[ys, xs], kind="stable")  # best first
+    ys, xs = ys[order], xs[order]
     if average_sigma > 0:
         qw = np.clip(q, 0.0, None)
         norm = ndimage.gaussian_filter(qw, average_sigma, mode="nearest") + 1e-12

@@ -83,7 +83,7 @@ class NetPredictor:
             in input pixels.
     """
 
-    def __init__(self, net, spec: NetSpec, jaw: JawRule = JawRule(), sigma_q: float = 1.0, min_distance: int = 3,
+    def __init__(self, net, spec: NetSpec, jaw: JawRule = JawRule(), sigma_q: float = 1.0, min_distance: int = 2,
                  batch_size: int = 32, average_sigma: float = 2.0):
         self.net, self.spec, self.jaw = net, spec, jaw
         self.sigma_q, self.min_distance, self.batch_size = sigma_q, min_distance, batch_size
