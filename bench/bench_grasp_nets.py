@@ -4,7 +4,7 @@ GPU when one is present).
     OMP_NUM_THREADS=1 .venv/bin/python bench/bench_grasp_nets.py [--threads 1] [--repeats 20]
 
 Nets, at the input each is used with: the project's net (GR-ConvNet topology, 16 channels, 96 px, RGB +
-target mask: ``models/graspnet/``), GR-ConvNet 16 channels at 224 px RGB-D (the Cornell release's shape),
+target mask + part map: ``models/graspnet/``), GR-ConvNet 16 channels at 224 px RGB-D (the Cornell release's shape),
 GR-ConvNet 32 channels at 224 px, and GG-CNN at 300 px depth. Weights are random (speed does not depend
 on them). One training step = forward + backward + Adam on a batch, with the project's loss. All nets run
 one after another in this one process, so their ratios are comparable; absolute figures move with the
@@ -21,7 +21,7 @@ import torch
 from stages.grasp.netspec import NetSpec
 
 NETS = {
-    "graspnet (grconvnet3 c16, 96 px, rgb+mask)": NetSpec(),
+    "graspnet (grconvnet3 c16, 96 px, rgb+mask+parts)": NetSpec(inputs=("rgb", "mask", "parts")),
     "grconvnet3 c16, 224 px, rgb-d": NetSpec(inputs=("depth", "rgb"), channel_size=16, input_size=224),
     "grconvnet3 c32, 224 px, rgb-d": NetSpec(inputs=("depth", "rgb"), channel_size=32, input_size=224),
     "ggcnn, 300 px, depth": NetSpec(arch="ggcnn", inputs=("depth",), input_size=300),
@@ -62,7 +62,7 @@ def bench(device: str, repeats: int, batch: int, train_batch: int) -> None:
             opt.step()
 
         per_step = _time(step, max(2, repeats // 4), sync)
-        print(f"{device:4s} {name:44s} inference {batch / per_batch:8.1f} images/s (batch {batch})   "
+        print(f"{device:4s} {name:48s} inference {batch / per_batch:8.1f} images/s (batch {batch})   "
               f"train {per_step:7.3f} s/step (batch {train_batch})")
 
 
