@@ -30,6 +30,7 @@ from pipeline.masks import decode_mask
 from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
 from stages.grasp.antipodal import AntipodalParams
+from stages.grasp.metric import grasp_success  # noqa: F401  (public: the success rule every evaluation uses)
 
 BACKENDS = Registry("grasp")
 REPO_ROOT = Path(__file__).resolve().parents[2]
