@@ -216,11 +216,9 @@ def save_weights(net, spec: NetSpec, path: Path) -> None:
 
 
 def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule, progress: bool = True,
-          log=lambda m: print(m, file=sys.stderr), stop_after: int | None = None) -> dict:
-    """Train (or resume) and write the weights; returns the training record (also ``<out>.json``).
-
-    ``stop_after``: stop once this many steps are done in total, leaving the checkpoint (tests use it
-    to stand in for a kill)."""
+          log=lambda m: print(m, file=sys.stderr)) -> dict:
+    """Train (or resume from ``work_dir``) and write the weights; returns the training record (also
+    ``<out>.json``)."""
     import torch
 
     from pipeline.runner import progress_bar
@@ -260,7 +258,7 @@ def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule
     bar.update(step)
     t_loop = time.perf_counter()
     steps_this_run = 0
-    while step < config.steps and (stop_after is None or step < stop_after):
+    while step < config.steps:
         xs, ys = zip(*(make_example(data.train[int(rng.integers(len(data.train)))], rng, spec, config)
                        for _ in range(config.batch_size)))
         x, y = torch.from_numpy(np.stack(xs)), torch.from_numpy(np.stack(ys))
@@ -296,9 +294,8 @@ def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule
         "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
         "threads": config.threads,
     }
-    if step >= config.steps:
-        out = Path(config.out)
-        save_weights(net, spec, out)  # one metadata key: safetensors writes several in a random order
-        write_json(record, out.with_suffix(".json"))
-        log(f"train-grasp: wrote {out} ({out.stat().st_size / 1e6:.2f} MB)")
+    out = Path(config.out)
+    save_weights(net, spec, out)  # one metadata key: safetensors writes several in a random order
+    write_json(record, out.with_suffix(".json"))
+    log(f"train-grasp: wrote {out} ({out.stat().st_size / 1e6:.2f} MB)")
     return record
