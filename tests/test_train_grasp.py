@@ -141,6 +141,11 @@ def test_evaluation_scores_known_answers(tiny):
             assert m["oracle"][side] == 1.0 and m["turned"][side] == 0.0 and m["nothing"][side] == 0.0
     if counts["base"] and counts["new"]:
         assert m["oracle"]["H"] == 1.0 and m["turned"]["H"] == 0.0
+    cats = m["oracle"]["by_category"]
+    assert sum(c["objects"] for c in cats.values()) == counts["objects"]
+    assert all(c["success"] == 1.0 for c in cats.values())
+    assert all(c["success"] == 0.0 for c in m["turned"]["by_category"].values())
+    assert {c["split"] for c in cats.values()} <= {"base", "new"}
 
 
 def test_eval_grasps_command_prints_every_method(tiny, capsys):

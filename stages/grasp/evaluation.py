@@ -107,13 +107,15 @@ def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipo
     ``teacher_per_part``: antipodal candidates per part for the teacher (None: ``antipodal.per_part``,
     the grasp stage's setting); the first is the headline. Each method predicts once per object; each
     density then scores those predictions against its own teacher. Returns
-    ``{"teacher_per_part", "objects": counts, "methods": {name: {base, new, H, scene, ...}}, "by_teacher":
-    {per_part: {"objects", "methods"}}}``.
+    ``{"teacher_per_part", "objects": counts, "methods": {name: {base, new, H, scene, ..., by_category}},
+    "by_teacher": {per_part: {"objects", "methods"}}}``; ``by_category`` gives each LVIS category's
+    success and object count, so the categories a method fails on can be read off.
     """
     densities = [antipodal.per_part if d is None else int(d) for d in teacher_per_part]
     densities = list(dict.fromkeys(densities))
     teachers = {d: dataclasses.replace(antipodal, per_part=d) for d in densities}
-    tallies = {d: {m: {"base": Tally(), "new": Tally(), "scene": Tally()} for m in methods} for d in densities}
+    tallies = {d: {m: {"base": Tally(), "new": Tally(), "scene": Tally(), "categories": {}} for m in methods}
+               for d in densities}
     counts = {d: {"rows": 0, "images": 0, "objects": 0, "no_teacher": 0, "base": 0, "new": 0} for d in densities}
     for row in rows:
         scenes = {d: scene_targets(row, seed, teachers[d], filter_config, with_image=(k == 0))
@@ -139,7 +141,9 @@ def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipo
                 t = tallies[d][name]
                 for o, h, (g, _) in zip(objs, has, p):
                     if h:
-                        t[o.category_split].add(g is not None and grasp_success(g, o.teacher))
+                        ok = g is not None and grasp_success(g, o.teacher)
+                        t[o.category_split].add(ok)
+                        t["categories"].setdefault((o.category, o.category_split), Tally()).add(ok)
                 pick = _scene_pick(scene, p)
                 t["scene"].add(pick is not None and grasp_success(pick, every))
         if progress:
@@ -152,7 +156,9 @@ def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipo
             report[name] = {"base": base, "new": new,
                             "H": harmonic_mean(base, new) if base is not None and new is not None else None,
                             "scene": t["scene"].rate, "base_objects": t["base"].n, "new_objects": t["new"].n,
-                            "images": t["scene"].n}
+                            "images": t["scene"].n,
+                            "by_category": {c: {"split": side, "success": k.rate, "objects": k.n}
+                                            for (c, side), k in sorted(t["categories"].items())}}
         by_teacher[str(d)] = {"objects": counts[d], "methods": report}
     head = by_teacher[str(densities[0])]
     return {"teacher_per_part": densities[0], "objects": head["objects"], "methods": head["methods"],
@@ -174,6 +180,13 @@ def format_table(result: dict) -> str:
         c = r["objects"]
         lines.append(f"  ({c['images']} images; {c['base']} base and {c['new']} new objects with teacher grasps; "
                      f"{c['no_teacher']} objects without one left out)")
+        if int(d) == result["teacher_per_part"]:
+            for name, m in r["methods"].items():
+                worst = sorted((v["success"], c, v["objects"]) for c, v in m["by_category"].items()
+                               if v["split"] == "new" and v["objects"] >= 5)[:3]
+                if worst:
+                    lines.append(f"  {name}: weakest new categories (>= 5 objects): "
+                                 + ", ".join(f"{c} {ok:.2f} of {n}" for ok, c, n in worst))
     return "\n".join(lines)
 def load_methods(weights: Iterable[str | Path], antipodal: AntipodalParams, seed: int, baselines: bool = True,
                  jaw=None) -> dict[str, Method]:
