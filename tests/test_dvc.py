@@ -36,7 +36,8 @@ def test_cmd_params_and_deps_match_the_stage_declarations():
         if name not in ("shard", "evaluate", "report"):
             wanted = {f"data/{s}" for s in ((cls.upstream,) if cls.upstream else ()) + cls.reads}
             assert data == wanted, f"{name}: data deps {sorted(data)} != {sorted(wanted)}"
-        for dep in deps - data:
+        produced = {out if isinstance(out, str) else next(iter(out)) for e in DVC.values() for out in e.get("outs", [])}
+        for dep in deps - data - produced:  # an output of another stage is absent on a clean clone
             assert (ROOT / dep).exists(), f"{name}: dep {dep} does not exist"
 
 
