@@ -6,7 +6,7 @@
 stages:
   scenes:
     cmd: python -m pipeline run scenes
-    deps: [pipeline, schemas, stages/__init__.py, stages/scenes, prompts/catalog.yaml, prompts/materials.yaml, prompts/templates.yaml, prompts/lvis_v1_categories.tsv]
+    deps: [pipeline, schemas, stages/__init__.py, stages/scenes, prompts/catalog.yaml, prompts/materials.yaml, prompts/templates.yaml, prompts/lvis_v1_categories.tsv, prompts/llm]
     params: [seed, chunk_size, scenes]
     outs:
       - data/scenes: {persist: true, cache: false}

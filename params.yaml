@@ -15,6 +15,34 @@ scenes:
     new_categories: 0.3 # = 1 - split.base_fraction
     base_scenes: 0.7    # share of scenes drawn from base categories only
     partition_seed: 0   # not the run seed: every run shares the partition
+  prompt:               # LLM backends (openai, transformers): prompts/llm/<version>/
+    version: scene-v1
+    few_shot: 2         # example turns (template scenes from the catalog) per request
+    repair: true        # one repair turn for a refused reply, then a reject keeping the raw reply
+  openai:               # any OpenAI-compatible chat-completions server (stages/scenes/openai_chat.py)
+    base_url: http://127.0.0.1:8000/v1
+    model: ""           # the served model's name; required by this backend
+    api_key_env: OPENAI_API_KEY # the variable holding the key (never written anywhere); null = no key
+    structured: json_schema # json_schema | llamacpp | vllm | vllm-guided | ollama | none
+    temperature: 0.8
+    top_p: null
+    max_tokens: 1024
+    send_seed: true     # a per-sample seed, where the server takes one
+    timeout_s: 120.0
+    retries: 6          # 429 / 5xx / timeouts / connection errors: backoff with full jitter
+    backoff_s: 1.0
+    max_backoff_s: 60.0
+    concurrency: 8      # requests in flight
+  transformers:         # a local causal LM (stages/scenes/hf_chat.py)
+    model: null         # local folder
+    gguf_file: null     # a GGUF file inside it
+    device: auto        # cuda when present, else cpu
+    dtype: auto         # bfloat16 on cuda, float32 on cpu
+    batch_size: 8
+    max_new_tokens: 768
+    temperature: 0.8
+    top_p: 0.95
+    constrained: true   # xgrammar: decoding follows schemas/scene_reply.schema.json
 
 dedup:
   threshold: 0.85       # drop a scene whose BERTScore F1 against an earlier kept one is above this

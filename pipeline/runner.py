@@ -103,6 +103,7 @@ class Stage:
         self.config = config
         self.run = run
         self.sections = dict(sections or {})  # the configs of ``sections_read``, by section name
+        self.out_dir: Path | None = None  # set by run_stage: where the chunks go (a backend may keep a cache there)
         self._ready = False
 
     # --- hooks -------------------------------------------------------------------------------------------
@@ -247,6 +248,7 @@ def run_stage(
     if out_dir is None:
         out_dir = debug_root(data_dir) / stage.name if selection.active else data_dir / stage.name
     out_dir = Path(out_dir)
+    stage.out_dir = out_dir
     store = ChunkStore(out_dir)
     summary = RunSummary(stage.name, out_dir)
     t0 = time.perf_counter()

@@ -57,6 +57,7 @@ _SCENE_FIELDS = [
     ("instructions", pa.list_(INSTRUCTION)),
     ("backend", STR),
     ("model", STR),
+    ("prompt", STR),  # LLM backends: the prompt fingerprint "<version>@<sha256[:12]>"; null for template
 ]
 SCENES = pa.schema(_SCENE_FIELDS)
 DEDUP = pa.schema(_SCENE_FIELDS + [("nearest_id", STR), ("nearest_score", F64)])
@@ -153,6 +154,7 @@ PROVENANCE = pa.struct(
         ("index", I64),
         ("scenes_backend", STR),
         ("scenes_model", STR),
+        ("scenes_prompt", STR),
         ("render_backend", STR),
         ("render_model", STR),
         ("ground_backend", STR),

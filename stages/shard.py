@@ -101,6 +101,7 @@ def build_sample(scene: dict, render: dict, ground: dict, filt: dict, split: dic
         "provenance": {
             "seed": seed, "index": scene["index"],
             "scenes_backend": scene["backend"], "scenes_model": scene["model"],
+            "scenes_prompt": scene["prompt"],
             "render_backend": render["backend"], "render_model": render["model"],
             "ground_backend": ground["backend"], "ground_model": ground["model"],
             "grasp_backend": filt.get("grasp_backend"), "grasp_model": filt.get("grasp_model"),

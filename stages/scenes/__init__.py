@@ -1,8 +1,16 @@
 """Stage 1, scenes: scene descriptions, object lists, part lists and grasp instructions.
 
-Backends (``scenes.backend``): ``template`` (offline; catalog + templates in ``prompts/``). A backend
-implements :class:`SceneBackend`; whatever it returns is checked by :func:`validate_scene`, so malformed
-output (e.g. from an LLM) becomes a reject with a reason instead of a crash.
+Backends (``scenes.backend``):
+
+- ``template``: offline; catalog + templates in ``prompts/``;
+- ``openai``: any OpenAI-compatible chat-completions server (``scenes.openai``, stages/scenes/openai_chat.py);
+- ``transformers``: a local causal LM, optionally grammar-constrained (``scenes.transformers``,
+  stages/scenes/hf_chat.py).
+
+The LLM backends send the prompt ``scenes.prompt.version`` (``prompts/llm/<version>/``) and check every
+reply strictly with :func:`parse_reply` (one repair turn, then a reject that keeps the raw reply). Every
+record, from any backend, is checked again by :func:`validate_scene`, so malformed output becomes a
+reject with a reason instead of a crash. A scene's ``prompt`` field names the prompt fingerprint.
 """
 
 from __future__ import annotations
@@ -18,6 +26,9 @@ from pipeline.config import require
 from pipeline.ids import sample_id
 from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
+from stages.scenes.hf_chat import TransformersParams
+from stages.scenes.llm import PromptParams, RequestRefused
+from stages.scenes.openai_chat import OpenAIParams
 
 BACKENDS = Registry("scenes")
 MAX_OBJECTS = 10  # the Grasp-Anything layout indexes objects with one digit
@@ -55,6 +66,9 @@ class ScenesConfig:
     max_objects: int = 5
     extra_part_instruction: float = 0.5  # chance of a part-level instruction for a part other than the first
     balance: BalanceParams = field(default_factory=BalanceParams)  # template backend only
+    prompt: PromptParams = field(default_factory=PromptParams)  # LLM backends
+    openai: OpenAIParams = field(default_factory=OpenAIParams)
+    transformers: TransformersParams = field(default_factory=TransformersParams)
 
     def __post_init__(self) -> None:
         require(1 <= self.num_scenes <= 100_000_000, "num_scenes", f"must be in [1, 1e8], got {self.num_scenes}")
@@ -77,8 +91,12 @@ class SceneError(ValueError):
 
 
 class SceneBackend(Protocol):
+    """One scene per sample (``generate``), or a chunk at once (``generate_batch``, preferred when present:
+    the LLM backends batch and send requests concurrently)."""
+
     name: str
     model: str | None
+    prompt: str | None  # the prompt fingerprint (LLM backends) or None
 
     def generate(self, index: int, rng: np.random.Generator) -> dict[str, Any]:
         """Return ``{description, surface, objects, instructions}`` (see schemas.SCENES) or raise SceneError."""
@@ -127,21 +145,32 @@ class ScenesStage(Stage):
     config_cls = ScenesConfig
     schema = schemas.SCENES
     code = ("stages/__init__.py", "stages/scenes", "prompts/catalog.yaml", "prompts/materials.yaml",
-            "prompts/templates.yaml", "prompts/lvis_v1_categories.tsv")
+            "prompts/templates.yaml", "prompts/lvis_v1_categories.tsv", "prompts/llm")
     backends = BACKENDS
 
     def setup(self) -> None:
         self.backend = BACKENDS.create(self.config.backend, self.config)
+        if self.out_dir is not None and hasattr(self.backend, "keep_requests"):
+            self.backend.keep_requests(self.out_dir / "requests")  # the openai backend's request cache
 
     def source_rows(self) -> list[dict]:
         return [{"id": sample_id(self.run.seed, i), "index": i} for i in range(self.config.num_scenes)]
 
-    def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
+    def _scenes(self, rows: list[dict], ctx: ChunkContext) -> list[dict | Exception]:
+        if hasattr(self.backend, "generate_batch"):
+            return self.backend.generate_batch(rows, [ctx.rng(row["id"]) for row in rows])
+        out: list[dict | Exception] = []
         for row in rows:
             try:
-                scene = self.backend.generate(row["index"], ctx.rng(row["id"]))
+                out.append(self.backend.generate(row["index"], ctx.rng(row["id"])))
             except SceneError as exc:
-                yield Reject(row["id"], exc.reason, exc.detail)
+                out.append(exc)
+        return out
+
+    def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
+        for row, scene in zip(rows, self._scenes(rows, ctx), strict=True):
+            if isinstance(scene, (SceneError, RequestRefused)):
+                yield Reject(row["id"], scene.reason, scene.detail)
                 continue
             why = validate_scene(scene)
             if why is not None:
@@ -156,6 +185,7 @@ class ScenesStage(Stage):
                 "instructions": scene["instructions"],
                 "backend": self.backend.name,
                 "model": self.backend.model,
+                "prompt": getattr(self.backend, "prompt", None),
             }
 
 
@@ -164,6 +194,29 @@ def _template(config: ScenesConfig):
     from stages.scenes.template import TemplateBackend
 
     return TemplateBackend.from_config(config)
+
+
+@BACKENDS.register("openai")
+def _openai(config: ScenesConfig):
+    from stages.scenes.llm import LLMScenes
+    from stages.scenes.openai_chat import OpenAIChat
+
+    return LLMScenes("openai", OpenAIChat(config.openai), config)
+
+
+@BACKENDS.register("transformers")
+def _transformers(config: ScenesConfig):
+    from stages.scenes.hf_chat import TransformersChat
+    from stages.scenes.llm import LLMScenes
+
+    return LLMScenes("transformers", TransformersChat(config.transformers), config)
+
+
+# after SceneError and validate_scene, which the reply checker imports from here
+from stages.scenes.reply import parse_reply, reply_errors  # noqa: E402
+
+__all__ = ["BACKENDS", "MAX_OBJECTS", "BalanceParams", "SceneError", "ScenesConfig", "ScenesStage",
+           "parse_reply", "reply_errors", "validate_scene"]
 
 
 STAGE = ScenesStage

@@ -1,0 +1,32 @@
+# Settings a request asks for, one drawn per sample (with the object count and a surface).
+themes:
+  - at a family breakfast table
+  - in a home office
+  - in a woodworking workshop
+  - in a hospital supply room
+  - in a school art class
+  - at a picnic in a park
+  - in a bathroom cabinet
+  - in a camping tent
+  - in a hardware store aisle
+  - in a busy restaurant kitchen
+  - on a cluttered student desk
+  - in a garden shed
+  - in a bakery
+  - in a hotel room
+  - in a laboratory
+  - in a garage during a repair
+  - at a child's birthday party
+  - in a tea room
+  - in a sewing corner
+  - at a beach house
+  - in a dentist's office
+  - on a train journey
+  - in a music practice room
+  - in a college dorm
+  - during spring cleaning
+  - in a coffee shop
+  - at a market stall
+  - in a pharmacy
+  - in an electronics repair shop
+  - in a barbecue corner of a backyard
