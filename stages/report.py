@@ -1,5 +1,6 @@
 """Report: ``metrics.json`` — counts in/out/rejected per stage, reject reasons, T~ statistics, split
-sizes, and the end-to-end account (every scene is in a shard or in exactly one stage's ledger).
+sizes, the language of the kept scenes (description lengths, object and part vocabulary: the paper's
+Fig. 2b and 2c), and the end-to-end account (every scene is in a shard or in exactly one stage's ledger).
 Timings of the last full run of each stage go to ``timings.json`` (they vary run to run; the metrics
 do not)."""
 
@@ -7,6 +8,7 @@ from __future__ import annotations
 
 import collections
 import json
+import re
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,6 +37,59 @@ def _quantiles(values: np.ndarray) -> dict[str, float]:
     q = np.quantile(values, [0.05, 0.25, 0.5, 0.75, 0.95])
     return {"p05": float(q[0]), "p25": float(q[1]), "median": float(q[2]), "p75": float(q[3]), "p95": float(q[4]),
             "mean": float(values.mean())}
+
+
+WORD = re.compile(r"[^\W_]+(?:['-][^\W_]+)*")  # a word: letters/digits, inner apostrophes and hyphens
+LENGTH_BINS = tuple(range(0, 101, 10))  # description words: [0, 10), [10, 20), ..., [90, 100), then >= 100
+
+
+def words(text: str) -> int:
+    """Words in a text ("a chef's knife, well-worn." has 4)."""
+    return len(WORD.findall(text))
+
+
+def language_stats(scenes) -> dict:
+    """Description lengths and object/part vocabulary of scene records (``description``, ``objects``,
+    ``instructions``): the paper's Fig. 2b (words per description, 10-word bins) and Fig. 2c (objects and
+    parts named, most frequent first)."""
+    lengths, n_objects, n_parts, ins_words = [], [], [], []
+    objects, parts, levels = collections.Counter(), collections.Counter(), collections.Counter()
+    vocabulary: set[str] = set()
+    for scene in scenes:
+        lengths.append(words(scene["description"]))
+        vocabulary.update(w.lower() for w in WORD.findall(scene["description"]))
+        n_objects.append(len(scene["objects"]))
+        for o in scene["objects"]:
+            objects[o["name"]] += 1
+            parts.update(o["parts"])
+            n_parts.append(len(o["parts"]))
+        for ins in scene["instructions"]:
+            levels[ins["level"]] += 1
+            ins_words.append(words(ins["text"]))
+    if not lengths:
+        return {"scenes": 0}
+    lengths_a = np.asarray(lengths, dtype=np.float64)
+    hist = np.histogram(np.minimum(lengths_a, LENGTH_BINS[-1]), bins=[*LENGTH_BINS, np.inf])[0]
+    labels = [f"{a}-{b - 1}" for a, b in zip(LENGTH_BINS, LENGTH_BINS[1:])] + [f">={LENGTH_BINS[-1]}"]
+    return {
+        "scenes": len(lengths),
+        "description_words": {"min": int(lengths_a.min()), "max": int(lengths_a.max()), **_quantiles(lengths_a),
+                              "histogram": dict(zip(labels, (int(h) for h in hist)))},
+        "vocabulary_words": len(vocabulary),
+        "objects_per_scene": _quantiles(np.asarray(n_objects, dtype=np.float64)),
+        "parts_per_object": _quantiles(np.asarray(n_parts, dtype=np.float64)),
+        "object_names": {"distinct": len(objects), "mentions": sum(objects.values()),
+                         "top": dict(sorted(objects.items(), key=lambda kv: (-kv[1], kv[0]))[:25])},
+        "part_names": {"distinct": len(parts), "mentions": sum(parts.values()),
+                       "top": dict(sorted(parts.items(), key=lambda kv: (-kv[1], kv[0]))[:25])},
+        "instructions": {"object_level": levels.get("object", 0), "part_level": levels.get("part", 0),
+                         "words": _quantiles(np.asarray(ins_words, dtype=np.float64))},
+    }
+
+
+def _kept_scenes(dstore: ChunkStore):
+    for k in dstore.chunks():
+        yield from dstore.read(k, ["description", "objects", "instructions"]).to_pylist()
 
 
 def _grasp_metrics(fstore: ChunkStore) -> dict:
@@ -178,6 +233,7 @@ def build_metrics(data_dir: Path) -> dict:
         },
         "dedup": {"kept_nearest_F1": _quantiles(nearest.astype(np.float64)),
                   "dropped": stages["dedup"]["rejected"]},
+        "language": language_stats(_kept_scenes(dstore)),
         "torque": grasp_stats,
         "grasp_eval": _grasp_eval(data_dir),
         "split": {
