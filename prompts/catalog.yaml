@@ -42,6 +42,16 @@
 #            top; default 0; ties in list order, later on top)
 # Every part must keep a visible mask of >= ~40 px at the minimum length
 # (tests/test_render_procedural.py checks this).
+#
+# Text rules (tests/test_template_stats.py checks them): names (and plurals)
+# are distinct across the catalog; several object types may share an LVIS
+# category (bread knife, paring knife, cleaver: knife). A part, attribute or
+# material never names another catalog object ("keys" of a laptop next to a
+# key) and a part never repeats a word of its object's name. A plural-only
+# noun (scissors, headphones) has plural == name and is written "a pair of".
+# Attributes are opinion / size / age / shape / condition words, or type words
+# listed as purpose adjectives in prompts/templates.yaml; never colour or
+# material words.
 version: 1
 objects:
   - key: knife
@@ -65,7 +75,7 @@ objects:
     name: fork
     lvis: fork
     length: [105, 175]
-    attributes: [shiny, polished, silver, dinner, clean, old]
+    attributes: [shiny, polished, dinner, clean, old, heavy]
     materials: [stainless steel, steel, silver, plastic]
     colors: false
     parts:
@@ -85,14 +95,14 @@ objects:
     name: spoon
     lvis: spoon
     length: [95, 165]
-    attributes: [shiny, polished, silver, dessert, clean, small]
+    attributes: [shiny, polished, dessert, clean, small, bent]
     materials: [stainless steel, steel, silver, plastic]
     colors: false
     parts:
       - name: handle
         shapes:
           - {type: polygon, points: [[-0.48, -0.04], [-0.44, -0.05], [0.0, -0.03], [0.14, -0.022], [0.14, 0.022], [0.0, 0.03], [-0.44, 0.05], [-0.48, 0.04]]}
-      - name: bowl
+      - name: head
         shapes:
           - {type: ellipse, center: [0.3, 0.0], radii: [0.2, 0.11]}
   - key: spatula
@@ -122,14 +132,14 @@ objects:
         shapes:
           - {type: rect, center: [-0.13, 0.0], size: [0.7, 0.06], radius: 0.03}
           - {type: ring, center: [-0.44, 0.0], radii: [0.035, 0.02], thickness: 0.02}
-      - name: bowl
+      - name: head
         shapes:
           - {type: ellipse, center: [0.33, 0.0], radii: [0.165, 0.165]}
   - key: mug
     name: mug
     lvis: mug
     length: [75, 115]
-    attributes: [coffee, ceramic, large, chipped, glossy, favourite]
+    attributes: [coffee, large, chipped, glossy, favourite, tall]
     materials: [ceramic, porcelain, stoneware, enamel]
     colors: true
     parts:
@@ -158,7 +168,7 @@ objects:
     name: bottle
     lvis: bottle
     length: [100, 160]
-    attributes: [empty, full, tall, refillable, transparent, sealed]
+    attributes: [empty, full, tall, refillable, reusable, sealed]
     materials: [glass, plastic, clear plastic, tinted glass]
     colors: true
     parts:
@@ -176,14 +186,14 @@ objects:
     name: wine glass
     lvis: wineglass
     length: [95, 150]
-    attributes: [crystal, elegant, empty, delicate, tall, clean]
+    attributes: [elegant, empty, delicate, tall, clean, half-full]
     materials: [glass, tinted glass]
     colors: false
     parts:
       - name: stem
         shapes:
           - {type: rect, center: [0.22, 0.0], size: [0.42, 0.045], radius: 0.015}
-      - name: bowl
+      - name: body
         shapes:
           - {type: polygon, points: [[-0.48, -0.15], [-0.42, -0.188], [-0.32, -0.205], [-0.2, -0.2], [-0.1, -0.175], [-0.03, -0.12], [0.02, -0.05], [0.03, 0.0], [0.02, 0.05], [-0.03, 0.12], [-0.1, 0.175], [-0.2, 0.2], [-0.32, 0.205], [-0.42, 0.188], [-0.48, 0.15]]}
       - name: base
@@ -207,7 +217,7 @@ objects:
     name: bowl
     lvis: bowl
     length: [95, 160]
-    attributes: [deep, round, empty, soup, small, glazed]
+    attributes: [deep, round, empty, soup, small, shallow]
     materials: [ceramic, porcelain, glass, wood, plastic, stainless steel]
     colors: true
     parts:
@@ -239,7 +249,7 @@ objects:
     name: saucepan
     lvis: saucepan
     length: [130, 200]
-    attributes: [deep, stainless, heavy, small, shiny, well-used]
+    attributes: [deep, heavy, small, shiny, well-used, dented]
     materials: [stainless steel, aluminium, copper, enamel]
     colors: false
     parts:
@@ -278,7 +288,7 @@ objects:
     name: teapot
     lvis: teapot
     length: [95, 145]
-    attributes: [porcelain, floral, antique, small, round, glazed]
+    attributes: [floral, antique, small, round, glazed, chipped]
     materials: [ceramic, porcelain, cast iron, glass]
     colors: true
     parts:
@@ -300,7 +310,7 @@ objects:
     name: cutting board
     lvis: chopping_board
     length: [150, 230]
-    attributes: [wooden, thick, rectangular, scratched, large, clean]
+    attributes: [thick, rectangular, scratched, large, clean, worn]
     materials: [wood, bamboo, plastic, marble]
     colors: false
     parts:
@@ -308,14 +318,14 @@ objects:
         shapes:
           - {type: ring, center: [-0.4, 0.0], radii: [0.07, 0.09], thickness: 0.05}
           - {type: rect, center: [-0.33, 0.0], size: [0.06, 0.2], radius: 0.01}
-      - name: board
+      - name: body
         shapes:
           - {type: rect, center: [0.07, 0.0], size: [0.86, 0.58], radius: 0.05, z: 1}
   - key: rolling_pin
     name: rolling pin
     lvis: rolling_pin
     length: [130, 200]
-    attributes: [wooden, smooth, floury, long, heavy, classic]
+    attributes: [smooth, floury, long, heavy, classic, worn]
     materials: [wood, bamboo, marble, stainless steel]
     colors: false
     parts:
@@ -382,28 +392,28 @@ objects:
     name: wooden spoon
     lvis: wooden_spoon
     length: [115, 180]
-    attributes: [wooden, long, stirring, worn, smooth, kitchen]
+    attributes: [long, stirring, worn, smooth, kitchen, stained]
     materials: [wood, bamboo, walnut, oak]
     colors: false
     parts:
       - name: handle
         shapes:
           - {type: rect, center: [-0.17, 0.0], size: [0.66, 0.065], radius: 0.03}
-      - name: bowl
+      - name: head
         shapes:
           - {type: ellipse, center: [0.32, 0.0], radii: [0.18, 0.105]}
   - key: measuring_cup
     name: measuring cup
     lvis: measuring_cup
     length: [95, 150]
-    attributes: [graduated, baking, small, handy, clear, kitchen]
+    attributes: [graduated, baking, small, handy, kitchen, heatproof]
     materials: [stainless steel, plastic, glass, clear plastic]
     colors: true
     parts:
       - name: handle
         shapes:
           - {type: rect, center: [-0.3, 0.0], size: [0.42, 0.13], radius: 0.055}
-      - name: cup
+      - name: body
         shapes:
           - {type: ellipse, center: [0.18, 0.0], radii: [0.31, 0.31], z: 1}
           - {type: ring, center: [0.18, 0.0], radii: [0.29, 0.29], thickness: 0.04, z: 2}
@@ -428,7 +438,7 @@ objects:
     name: grater
     lvis: grater
     length: [100, 150]
-    attributes: [box, sharp, four-sided, metal, kitchen, sturdy]
+    attributes: [box, sharp, four-sided, kitchen, sturdy, rusty]
     materials: [stainless steel, steel]
     colors: false
     parts:
@@ -476,7 +486,7 @@ objects:
     name: jar
     lvis: jar
     length: [70, 110]
-    attributes: [glass, empty, sealed, mason, small, labelled]
+    attributes: [empty, sealed, small, labelled, jam, spice]
     materials: [glass, clear plastic, ceramic]
     colors: false
     parts:
@@ -491,7 +501,7 @@ objects:
     name: salt shaker
     lvis: saltshaker
     length: [60, 95]
-    attributes: [small, glass, full, table, refillable, classic]
+    attributes: [small, full, table, refillable, classic, half-empty]
     materials: [glass, ceramic, porcelain, clear plastic]
     colors: false
     parts:
@@ -506,7 +516,7 @@ objects:
     name: pepper mill
     lvis: pepper_mill
     length: [95, 150]
-    attributes: [wooden, tall, classic, adjustable, kitchen, heavy]
+    attributes: [tall, classic, adjustable, kitchen, heavy, refillable]
     materials: [wood, walnut, stainless steel, black plastic, clear plastic]
     colors: false
     parts:
@@ -521,7 +531,7 @@ objects:
     name: bottle opener
     lvis: bottle_opener
     length: [75, 120]
-    attributes: [metal, handy, small, sturdy, classic, bar]
+    attributes: [handy, small, sturdy, classic, bar, magnetic]
     materials: [stainless steel, steel, brass]
     colors: false
     parts:
@@ -538,7 +548,7 @@ objects:
     plural: scissors
     lvis: scissors
     length: [95, 155]
-    attributes: [sharp, office, large, stainless, pointed, sturdy]
+    attributes: [sharp, office, large, pointed, sturdy, kitchen]
     materials: [plastic, black plastic, stainless steel]
     colors: true
     parts:
@@ -558,7 +568,7 @@ objects:
     name: screwdriver
     lvis: screwdriver
     length: [100, 160]
-    attributes: [flathead, phillips, magnetic, long, insulated, worn]
+    attributes: [flathead, magnetic, long, insulated, worn, precision]
     materials: [plastic, rubber, wood]
     colors: true
     parts:
@@ -593,7 +603,7 @@ objects:
     name: wrench
     lvis: wrench
     length: [100, 160]
-    attributes: [adjustable, heavy, chrome, metric, sturdy, greasy]
+    attributes: [heavy, metric, sturdy, greasy, combination, old]
     materials: [steel, chrome, stainless steel]
     colors: false
     parts:
@@ -661,7 +671,7 @@ objects:
     name: mallet
     lvis: mallet
     length: [100, 155]
-    attributes: [rubber, wooden, heavy, soft-faced, sturdy, workshop]
+    attributes: [heavy, soft-faced, sturdy, workshop, old, worn]
     materials: [wood, bamboo]
     colors: false
     parts:
@@ -696,7 +706,7 @@ objects:
     name: tape measure
     lvis: tape_measure
     length: [75, 115]
-    attributes: [retractable, yellow, metric, pocket, handy, sturdy]
+    attributes: [retractable, metric, pocket, handy, sturdy, worn]
     materials: [plastic, black plastic]
     colors: true
     parts:
@@ -704,7 +714,7 @@ objects:
         shapes:
           - {type: rect, center: [-0.15, 0.0], size: [0.7, 0.72], radius: 0.2, z: 1}
           - {type: ellipse, center: [-0.15, 0.0], radii: [0.12, 0.12], z: 2}
-      - name: tape
+      - name: blade
         materials: [steel]
         color: [236, 200, 50]
         shapes:
@@ -747,7 +757,7 @@ objects:
     plural: magnifying glasses
     lvis: hand_glass
     length: [100, 160]
-    attributes: [round, handheld, reading, large, old, brass-rimmed]
+    attributes: [round, handheld, reading, large, old, scratched]
     materials: [black plastic, wood, brass]
     colors: false
     parts:
@@ -766,7 +776,7 @@ objects:
     name: pen
     lvis: pen
     length: [85, 135]
-    attributes: [ballpoint, fountain, gel, retractable, new, chewed]
+    attributes: [ballpoint, gel, retractable, new, chewed, cheap]
     materials: [plastic, black plastic, aluminium, brass]
     colors: true
     parts:
@@ -782,7 +792,7 @@ objects:
     name: pencil
     lvis: pencil
     length: [90, 140]
-    attributes: [sharpened, graphite, yellow, short, new, chewed]
+    attributes: [sharpened, short, new, chewed, blunt, long]
     materials: [wood]
     colors: true
     parts:
@@ -795,7 +805,7 @@ objects:
         color: [226, 196, 150]
         shapes:
           - {type: polygon, points: [[0.32, -0.04], [0.5, 0.0], [0.32, 0.04]]}
-      - name: eraser
+      - name: rubber
         materials: [rubber]
         color: [236, 140, 150]
         shapes:
@@ -820,7 +830,7 @@ objects:
     name: stapler
     lvis: stapler_(stapling_machine)
     length: [100, 155]
-    attributes: [office, heavy-duty, desktop, full, metal, compact]
+    attributes: [office, heavy-duty, desktop, full, compact, jammed]
     materials: [black plastic, plastic, steel]
     colors: true
     parts:
@@ -872,7 +882,7 @@ objects:
     name: book
     lvis: book
     length: [100, 160]
-    attributes: [hardcover, thick, old, closed, paperback, leather-bound]
+    attributes: [hardcover, thick, old, closed, paperback, dog-eared]
     materials: [paper, leather, cardboard, fabric]
     colors: true
     parts:
@@ -915,7 +925,7 @@ objects:
     name: clipboard
     lvis: clipboard
     length: [110, 170]
-    attributes: [wooden, office, sturdy, letter-size, worn, empty]
+    attributes: [office, sturdy, letter-size, worn, empty, battered]
     materials: [wood, plastic, cardboard, aluminium]
     colors: false
     parts:
@@ -951,7 +961,7 @@ objects:
     name: remote control
     lvis: remote_control
     length: [95, 145]
-    attributes: [tv, universal, black, old, slim, infrared]
+    attributes: [television, universal, old, slim, infrared, sticky]
     materials: [black plastic, plastic, white plastic]
     colors: true
     parts:
@@ -978,7 +988,7 @@ objects:
     name: cell phone
     lvis: cellular_telephone
     length: [80, 125]
-    attributes: [smartphone, new, cracked, slim, touchscreen, old]
+    attributes: [new, cracked, slim, touchscreen, old, unlocked]
     materials: [black plastic, aluminium, plastic, glass]
     colors: true
     parts:
@@ -994,7 +1004,7 @@ objects:
     name: toothbrush
     lvis: toothbrush
     length: [90, 140]
-    attributes: [electric, soft, new, used, bamboo, manual]
+    attributes: [soft, new, used, manual, worn, firm]
     materials: [plastic, bamboo, silicone]
     colors: true
     parts:
@@ -1029,7 +1039,7 @@ objects:
     name: hairbrush
     lvis: hairbrush
     length: [100, 155]
-    attributes: [paddle, round, wooden, detangling, old, soft]
+    attributes: [paddle, round, detangling, old, soft, large]
     materials: [plastic, wood, black plastic, bamboo]
     colors: true
     parts:
@@ -1094,7 +1104,7 @@ objects:
     plural: glasses
     lvis: spectacles
     length: [85, 130]
-    attributes: [reading, round, wire-rimmed, folded, prescription, thin]
+    attributes: [reading, round, folded, prescription, thin, scratched]
     materials: [black plastic, silver, gold, plastic]
     colors: false
     parts:
@@ -1137,7 +1147,7 @@ objects:
     name: umbrella
     lvis: umbrella
     length: [140, 210]
-    attributes: [folded, closed, compact, black, wet, striped]
+    attributes: [folded, closed, compact, wet, striped, large]
     materials: [fabric]
     colors: true
     parts:
@@ -1154,7 +1164,7 @@ objects:
     name: key
     lvis: key
     length: [65, 100]
-    attributes: [brass, old, house, spare, small, shiny]
+    attributes: [old, house, spare, small, shiny, worn]
     materials: [brass, steel, silver, copper]
     colors: false
     parts:
@@ -1168,7 +1178,7 @@ objects:
     name: padlock
     lvis: padlock
     length: [70, 110]
-    attributes: [locked, heavy-duty, brass, small, combination, rusty]
+    attributes: [locked, heavy-duty, small, combination, rusty, sturdy]
     materials: [brass, steel, stainless steel, aluminium]
     colors: false
     parts:
@@ -1186,7 +1196,7 @@ objects:
     name: wallet
     lvis: wallet
     length: [80, 125]
-    attributes: [leather, slim, folded, worn, bifold, fat]
+    attributes: [slim, folded, worn, bifold, fat, old]
     materials: [leather, fabric, canvas]
     colors: true
     parts:
@@ -1205,7 +1215,7 @@ objects:
     materials: [plastic, aluminium]
     colors: true
     parts:
-      - name: tube
+      - name: body
         color: [236, 236, 232]
         shapes:
           - {type: polygon, points: [[-0.5, -0.18], [-0.44, -0.18], [0.3, -0.12], [0.36, -0.06], [0.36, 0.06], [0.3, 0.12], [-0.44, 0.18], [-0.5, 0.18]]}
@@ -1221,7 +1231,7 @@ objects:
     materials: [glass, tinted glass]
     colors: false
     parts:
-      - name: bottle
+      - name: body
         shapes:
           - {type: rect, center: [0.14, 0.0], size: [0.72, 0.64], radius: 0.07}
       - name: cap
@@ -1233,7 +1243,7 @@ objects:
     name: candle
     lvis: candle
     length: [80, 130]
-    attributes: [scented, unlit, tall, white, half-burnt, decorative]
+    attributes: [scented, unlit, tall, thick, half-burnt, decorative]
     materials: [wax]
     colors: true
     parts:
@@ -1265,7 +1275,7 @@ objects:
     name: bucket
     lvis: bucket
     length: [90, 140]
-    attributes: [empty, plastic, full, large, dented, cleaning]
+    attributes: [empty, full, large, dented, cleaning, heavy]
     materials: [plastic, aluminium, steel]
     colors: true
     parts:
@@ -1281,7 +1291,7 @@ objects:
     name: basket
     lvis: basket
     length: [95, 150]
-    attributes: [woven, picnic, empty, wicker, round, handmade]
+    attributes: [woven, picnic, empty, round, handmade, large]
     materials: [wicker, plastic]
     colors: false
     parts:
@@ -1296,7 +1306,7 @@ objects:
     name: spray bottle
     lvis: atomizer
     length: [95, 145]
-    attributes: [plastic, cleaning, full, trigger, refillable, empty]
+    attributes: [cleaning, full, trigger, refillable, empty, sticky]
     materials: [plastic, clear plastic, white plastic]
     colors: true
     parts:
@@ -1316,7 +1326,7 @@ objects:
     name: soap dispenser
     lvis: dispenser
     length: [80, 125]
-    attributes: [pump, refillable, full, bathroom, liquid, glass]
+    attributes: [pump, refillable, full, bathroom, half-empty, sleek]
     materials: [plastic, glass, ceramic, clear plastic]
     colors: true
     parts:
@@ -1333,11 +1343,11 @@ objects:
     name: light bulb
     lvis: lightbulb
     length: [70, 110]
-    attributes: [incandescent, led, frosted, new, burnt-out, energy-saving]
+    attributes: [incandescent, frosted, new, burnt-out, energy-saving, spare]
     materials: [glass]
     colors: false
     parts:
-      - name: bulb
+      - name: globe
         shapes:
           - {type: ellipse, center: [-0.14, 0.0], radii: [0.34, 0.3]}
           - {type: polygon, points: [[-0.02, -0.24], [0.26, -0.12], [0.26, 0.12], [-0.02, 0.24]]}
@@ -1396,13 +1406,17 @@ objects:
     name: ball
     lvis: ball
     length: [60, 110]
-    attributes: [round, bouncy, small, inflatable, striped, rubber]
+    attributes: [round, bouncy, small, inflatable, striped, new]
     materials: [rubber, plastic, leather]
     colors: true
     parts:
-      - name: ball
+      - name: body
         shapes:
           - {type: ellipse, center: [0.0, 0.0], radii: [0.5, 0.5]}
+      - name: stripe
+        color: [236, 236, 230]
+        shapes:
+          - {type: polygon, points: [[-0.49, -0.1], [-0.4, -0.1], [-0.2, -0.1], [0.0, -0.1], [0.2, -0.1], [0.4, -0.1], [0.49, -0.1], [0.5, 0.0], [0.49, 0.1], [0.4, 0.1], [0.2, 0.1], [0.0, 0.1], [-0.2, 0.1], [-0.4, 0.1], [-0.49, 0.1], [-0.5, 0.0]], z: 1}
   - key: tennis_ball
     name: tennis ball
     lvis: tennis_ball
@@ -1425,7 +1439,7 @@ objects:
     name: tennis racket
     lvis: tennis_racket
     length: [150, 220]
-    attributes: [lightweight, professional, old, graphite, strung, junior]
+    attributes: [lightweight, professional, old, strung, worn, tournament]
     materials: [plastic, aluminium, black plastic]
     colors: true
     parts:
@@ -1460,7 +1474,7 @@ objects:
     name: frisbee
     lvis: frisbee
     length: [85, 140]
-    attributes: [flying, plastic, bright, round, lightweight, scratched]
+    attributes: [bright, round, lightweight, scratched, worn, new]
     materials: [plastic]
     colors: true
     parts:
@@ -1475,7 +1489,7 @@ objects:
     name: banana
     lvis: banana
     length: [95, 150]
-    attributes: [ripe, yellow, fresh, spotted, curved, organic]
+    attributes: [spotted, curved, organic, sweet, long, bruised]
     materials: [ripe, fresh]
     colors: false
     parts:
@@ -1491,7 +1505,7 @@ objects:
     name: apple
     lvis: apple
     length: [65, 100]
-    attributes: [ripe, shiny, fresh, juicy, crisp, organic]
+    attributes: [shiny, juicy, crisp, organic, sweet, small]
     materials: [fresh, ripe]
     colors: [red, green, yellow]
     parts:
@@ -1512,7 +1526,7 @@ objects:
     name: carrot
     lvis: carrot
     length: [100, 160]
-    attributes: [fresh, orange, long, organic, crunchy, raw]
+    attributes: [long, organic, crunchy, raw, muddy, crisp]
     materials: [fresh]
     colors: false
     parts:
@@ -1530,7 +1544,7 @@ objects:
     name: pear
     lvis: pear
     length: [70, 110]
-    attributes: [ripe, juicy, fresh, green, organic, soft]
+    attributes: [juicy, organic, soft, sweet, firm, small]
     materials: [fresh, ripe]
     colors: [green, yellow, brown]
     parts:
@@ -1543,3 +1557,1992 @@ objects:
         color: [100, 70, 40]
         shapes:
           - {type: line, points: [[-0.32, 0.0], [-0.48, -0.05]], width: 0.055, z: 1}
+  - key: bread_knife
+    name: bread knife
+    lvis: knife
+    length: [150, 220]
+    attributes: [serrated, long, sharp, well-used, old]
+    materials: [stainless steel, steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, walnut]
+        shapes:
+          - {type: rect, center: [-0.37, 0.001], size: [0.26, 0.085], radius: 0.04}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.24, -0.044], [0.46, -0.044], [0.5, -0.019], [0.49, 0.016], [0.47, 0.036], [0.435, 0.024], [0.399, 0.036], [0.364, 0.024], [0.329, 0.036], [0.294, 0.024], [0.258, 0.036], [0.223, 0.024], [0.188, 0.036], [0.153, 0.024], [0.117, 0.036], [0.082, 0.024], [0.047, 0.036], [0.012, 0.024], [-0.024, 0.036], [-0.059, 0.024], [-0.094, 0.036], [-0.129, 0.024], [-0.165, 0.036], [-0.2, 0.024], [-0.24, 0.041]]}
+  - key: paring_knife
+    name: paring knife
+    lvis: knife
+    length: [75, 115]
+    attributes: [small, sharp, short, handy, pointed]
+    materials: [stainless steel, steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, plastic]
+        shapes:
+          - {type: rect, center: [-0.235, 0.0], size: [0.531, 0.133], radius: 0.061}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[0.031, -0.061], [0.296, -0.051], [0.5, -0.01], [0.296, 0.041], [0.031, 0.066]]}
+  - key: butter_knife
+    name: butter knife
+    lvis: knife
+    length: [100, 150]
+    attributes: [blunt, shiny, polished, dinner, clean]
+    materials: [stainless steel, silver, steel]
+    colors: false
+    parts:
+      - name: handle
+        shapes:
+          - {type: rect, center: [-0.26, 0.005], size: [0.48, 0.085], radius: 0.04}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.02, -0.025], [0.1, -0.05], [0.44, -0.05], [0.5, -0.025], [0.5, 0.005], [0.46, 0.045], [0.1, 0.05], [-0.02, 0.035]]}
+  - key: cleaver
+    name: cleaver
+    lvis: knife
+    length: [120, 180]
+    attributes: [heavy, sharp, broad, kitchen, well-used]
+    materials: [stainless steel, steel, cast iron]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, walnut]
+        shapes:
+          - {type: rect, center: [-0.37, -0.1], size: [0.26, 0.1], radius: 0.045}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.24, -0.18], [0.47, -0.21], [0.5, -0.18], [0.5, 0.18], [0.46, 0.21], [-0.24, 0.21]]}
+  - key: utility_knife
+    name: utility knife
+    lvis: knife
+    length: [85, 130]
+    attributes: [retractable, sharp, sturdy, compact, handy]
+    materials: [plastic, black plastic, aluminium]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [-0.1, 0.012], size: [0.8, 0.2], radius: 0.07}
+          - {type: rect, center: [-0.1, -0.088], size: [0.14, 0.05], radius: 0.02, z: 1}
+      - name: blade
+        materials: [steel]
+        shapes:
+          - {type: polygon, points: [[0.28, -0.048], [0.5, -0.008], [0.42, 0.072], [0.28, 0.072]]}
+  - key: steak_knife
+    name: steak knife
+    lvis: "steak_knife"
+    length: [100, 150]
+    attributes: [serrated, sharp, pointed, dinner, polished]
+    materials: [stainless steel, steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, walnut]
+        shapes:
+          - {type: rect, center: [-0.32, 0.0], size: [0.36, 0.1], radius: 0.045}
+          - {type: ellipse, center: [-0.4, 0.0], radii: [0.016, 0.016], z: 1}
+          - {type: ellipse, center: [-0.25, 0.0], radii: [0.016, 0.016], z: 1}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.15, -0.04], [0.3, -0.04], [0.5, -0.02], [0.45, 0.035], [0.419, 0.025], [0.389, 0.035], [0.358, 0.025], [0.328, 0.035], [0.297, 0.025], [0.267, 0.035], [0.236, 0.025], [0.206, 0.035], [0.175, 0.025], [0.145, 0.035], [0.114, 0.025], [0.084, 0.035], [0.053, 0.025], [0.023, 0.035], [-0.008, 0.025], [-0.038, 0.035], [-0.069, 0.025], [-0.099, 0.035], [-0.13, 0.025], [-0.15, 0.04]]}
+  - key: pocketknife
+    name: pocketknife
+    lvis: pocketknife
+    length: [80, 120]
+    attributes: [folding, sharp, small, handy, old]
+    materials: [stainless steel, steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, plastic, aluminium]
+        shapes:
+          - {type: rect, center: [-0.24, 0.0], size: [0.52, 0.16], radius: 0.07}
+          - {type: ellipse, center: [-0.03, 0.0], radii: [0.04, 0.04], z: 2}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.02, -0.06], [0.38, -0.05], [0.5, -0.02], [0.4, 0.03], [-0.02, 0.04]], z: 1}
+  - key: carving_fork
+    name: carving fork
+    lvis: fork
+    length: [120, 180]
+    attributes: [long, sharp, sturdy, kitchen, two-pronged]
+    materials: [stainless steel, steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, walnut]
+        shapes:
+          - {type: rect, center: [-0.301, 0.0], size: [0.398, 0.089], radius: 0.04}
+      - name: tines
+        shapes:
+          - {type: rect, center: [-0.083, 0.0], size: [0.06, 0.099], radius: 0.02}
+          - {type: line, points: [[-0.083, -0.02], [0.047, -0.03], [0.196, -0.045], [0.484, -0.045]], width: 0.032}
+          - {type: line, points: [[-0.083, 0.02], [0.047, 0.03], [0.196, 0.045], [0.484, 0.045]], width: 0.032}
+  - key: teaspoon
+    name: teaspoon
+    lvis: spoon
+    length: [70, 105]
+    attributes: [small, shiny, polished, clean, delicate]
+    materials: [stainless steel, silver, steel]
+    colors: false
+    parts:
+      - name: handle
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.035], [-0.45, -0.045], [0.0, -0.025], [0.14, -0.018], [0.14, 0.018], [0.0, 0.025], [-0.45, 0.045], [-0.5, 0.035]]}
+      - name: head
+        shapes:
+          - {type: ellipse, center: [0.31, 0.0], radii: [0.19, 0.105]}
+  - key: serving_spoon
+    name: serving spoon
+    lvis: spoon
+    length: [140, 200]
+    attributes: [large, deep, sturdy, shiny, long]
+    materials: [stainless steel, plastic, black plastic, wood]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: rect, center: [-0.19, 0.0], size: [0.611, 0.064], radius: 0.03}
+          - {type: ellipse, center: [-0.475, 0.0], radii: [0.025, 0.039]}
+      - name: head
+        shapes:
+          - {type: ellipse, center: [0.303, 0.0], radii: [0.197, 0.128]}
+  - key: soup_spoon
+    name: soup spoon
+    lvis: soupspoon
+    length: [90, 135]
+    attributes: [round, deep, shiny, large, clean]
+    materials: [stainless steel, porcelain, ceramic, plastic]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.035], [-0.46, -0.045], [0.02, -0.03], [0.08, -0.03], [0.08, 0.03], [0.02, 0.03], [-0.46, 0.045], [-0.5, 0.035]]}
+      - name: head
+        shapes:
+          - {type: ellipse, center: [0.28, 0.0], radii: [0.22, 0.19]}
+  - key: putty_knife
+    name: putty knife
+    lvis: scraper
+    length: [100, 150]
+    attributes: [flexible, flat, paint-stained, worn, wide]
+    materials: [steel, stainless steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, plastic]
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.07], [-0.1, -0.06], [-0.02, -0.04], [-0.02, 0.04], [-0.1, 0.06], [-0.5, 0.07]]}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.04, -0.06], [0.5, -0.22], [0.5, 0.22], [-0.04, 0.06]]}
+  - key: beer_mug
+    name: beer mug
+    lvis: mug
+    length: [85, 130]
+    attributes: [heavy, tall, frosty, empty, large]
+    materials: [glass, tinted glass, stoneware]
+    colors: false
+    parts:
+      - name: handle
+        shapes:
+          - {type: ring, center: [0.223, 0.0], radii: [0.196, 0.283], thickness: 0.109, arc: [-90, 90]}
+      - name: body
+        shapes:
+          - {type: rect, center: [-0.125, -0.022], size: [0.652, 0.957], radius: 0.043, z: 1}
+          - {type: rect, center: [-0.125, 0.457], size: [0.696, 0.087], radius: 0.033, z: 1}
+  - key: teacup
+    name: teacup
+    lvis: teacup
+    length: [70, 105]
+    attributes: [delicate, floral, antique, small, dainty]
+    materials: [porcelain, ceramic, stoneware]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: ring, center: [0.307, -0.11], radii: [0.159, 0.159], thickness: 0.067, arc: [-100, 90]}
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.379], [0.307, -0.379], [0.258, -0.073], [0.161, 0.159], [0.014, 0.281], [-0.206, 0.281], [-0.353, 0.159], [-0.451, -0.073]], z: 1}
+          - {type: rect, center: [-0.096, 0.33], size: [0.318, 0.098], radius: 0.024, z: 1}
+  - key: saucer
+    name: saucer
+    lvis: saucer
+    length: [90, 140]
+    attributes: [round, small, matching, chipped, glazed]
+    materials: [porcelain, ceramic, stoneware]
+    colors: true
+    parts:
+      - name: rim
+        shapes:
+          - {type: ring, center: [0.0, 0.0], radii: [0.43, 0.43], thickness: 0.14}
+      - name: well
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.37, 0.37], z: -1}
+          - {type: ring, center: [0.0, 0.0], radii: [0.16, 0.16], thickness: 0.02, z: 1}
+  - key: tumbler
+    name: tumbler
+    lvis: "glass_(drink_container)"
+    length: [65, 100]
+    attributes: [heavy, empty, short, clean, ribbed]
+    materials: [glass, clear plastic, tinted glass]
+    colors: false
+    parts:
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.37], [0.42, -0.31], [0.42, 0.31], [-0.5, 0.37]]}
+      - name: base
+        shapes:
+          - {type: rect, center: [0.46, 0.0], size: [0.08, 0.62], radius: 0.02}
+  - key: shot_glass
+    name: shot glass
+    lvis: "shot_glass"
+    length: [50, 75]
+    attributes: [small, empty, heavy, clean, souvenir]
+    materials: [glass, tinted glass]
+    colors: false
+    parts:
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.45], [0.3, -0.36], [0.3, 0.36], [-0.5, 0.45]]}
+      - name: base
+        shapes:
+          - {type: rect, center: [0.4, 0.0], size: [0.2, 0.72], radius: 0.03}
+  - key: champagne_flute
+    name: champagne flute
+    lvis: "flute_glass"
+    length: [110, 160]
+    attributes: [tall, elegant, slender, empty, delicate]
+    materials: [glass]
+    colors: false
+    parts:
+      - name: stem
+        shapes:
+          - {type: rect, center: [0.247, 0.0], size: [0.404, 0.04], radius: 0.015}
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.111], [-0.298, -0.126], [-0.116, -0.116], [0.005, -0.081], [0.056, -0.03], [0.056, 0.03], [0.005, 0.081], [-0.116, 0.116], [-0.298, 0.126], [-0.5, 0.111]]}
+      - name: base
+        shapes:
+          - {type: rect, center: [0.475, 0.0], size: [0.051, 0.303], radius: 0.02}
+  - key: wine_bottle
+    name: wine bottle
+    lvis: "wine_bottle"
+    length: [120, 180]
+    attributes: [tall, full, sealed, dusty, empty]
+    materials: [tinted glass, glass]
+    colors: false
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.163, 0.0], size: [0.673, 0.277], radius: 0.05}
+      - name: neck
+        shapes:
+          - {type: polygon, points: [[-0.173, -0.139], [-0.252, -0.064], [-0.411, -0.054], [-0.411, 0.054], [-0.252, 0.064], [-0.173, 0.139]]}
+      - name: cap
+        materials: [aluminium, gold, wax]
+        shapes:
+          - {type: rect, center: [-0.45, 0.0], size: [0.099, 0.124], radius: 0.02}
+  - key: beer_bottle
+    name: beer bottle
+    lvis: "beer_bottle"
+    length: [100, 150]
+    attributes: [cold, full, empty, sealed, small]
+    materials: [tinted glass, glass]
+    colors: false
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.2, 0.0], size: [0.6, 0.3], radius: 0.06}
+      - name: neck
+        shapes:
+          - {type: polygon, points: [[-0.1, -0.15], [-0.22, -0.06], [-0.42, -0.05], [-0.42, 0.05], [-0.22, 0.06], [-0.1, 0.15]]}
+      - name: cap
+        materials: [steel, gold, aluminium]
+        shapes:
+          - {type: rect, center: [-0.46, 0.0], size: [0.08, 0.13], radius: 0.02}
+  - key: soda_can
+    name: soda can
+    lvis: can
+    length: [60, 95]
+    attributes: [cold, unopened, dented, empty, fizzy]
+    materials: [aluminium]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.049, 0.0], size: [0.863, 0.549], radius: 0.059}
+          - {type: rect, center: [0.461, 0.0], size: [0.078, 0.49], radius: 0.029}
+      - name: lid
+        materials: [aluminium]
+        shapes:
+          - {type: rect, center: [-0.422, 0.0], size: [0.098, 0.49], radius: 0.029}
+          - {type: rect, center: [-0.48, 0.0], size: [0.039, 0.529], radius: 0.015}
+  - key: beer_can
+    name: beer can
+    lvis: "beer_can"
+    length: [65, 100]
+    attributes: [cold, unopened, crushed, empty, tall]
+    materials: [aluminium]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.054, 0.0], size: [0.851, 0.475], radius: 0.05}
+          - {type: rect, center: [0.46, 0.0], size: [0.079, 0.416], radius: 0.03}
+      - name: lid
+        materials: [aluminium]
+        shapes:
+          - {type: rect, center: [-0.421, 0.0], size: [0.099, 0.436], radius: 0.03}
+          - {type: rect, center: [-0.48, 0.0], size: [0.04, 0.475], radius: 0.015}
+  - key: tin_can
+    name: tin can
+    lvis: can
+    length: [65, 100]
+    attributes: [sealed, dented, labelled, unopened, heavy]
+    materials: [steel]
+    colors: false
+    parts:
+      - name: label
+        materials: [paper]
+        shapes:
+          - {type: rect, center: [0.0, 0.0], size: [0.82, 0.62], radius: 0.01}
+      - name: rims
+        shapes:
+          - {type: rect, center: [-0.45, 0.0], size: [0.1, 0.64], radius: 0.02}
+          - {type: rect, center: [0.45, 0.0], size: [0.1, 0.64], radius: 0.02}
+  - key: thermos
+    name: thermos
+    lvis: "thermos_bottle"
+    length: [100, 150]
+    attributes: [insulated, tall, dented, full, travel]
+    materials: [stainless steel, plastic, aluminium]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.102, 0.0], size: [0.796, 0.306], radius: 0.082}
+          - {type: rect, center: [-0.265, 0.0], size: [0.061, 0.265], radius: 0.02}
+      - name: cap
+        materials: [black plastic, plastic, stainless steel]
+        shapes:
+          - {type: rect, center: [-0.398, 0.0], size: [0.204, 0.327], radius: 0.051}
+  - key: milk_carton
+    name: milk carton
+    lvis: carton
+    length: [85, 125]
+    attributes: [full, open, cold, half-empty, small]
+    materials: [cardboard, paper]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.114, 0.0], size: [0.772, 0.508], radius: 0.02}
+      - name: top
+        shapes:
+          - {type: polygon, points: [[-0.272, -0.254], [-0.434, 0.0], [-0.272, 0.254]]}
+          - {type: rect, center: [-0.464, 0.0], size: [0.071, 0.223], radius: 0.01}
+  - key: water_jug
+    name: water jug
+    lvis: "water_jug"
+    length: [100, 150]
+    attributes: [large, full, heavy, refillable, empty]
+    materials: [plastic, clear plastic, glass]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: ring, center: [0.163, -0.216], radii: [0.2, 0.15], thickness: 0.088, arc: [180, 360]}
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.059], size: [1.0, 0.7], radius: 0.125, z: 1}
+      - name: cap
+        materials: [white plastic, black plastic, plastic]
+        shapes:
+          - {type: rect, center: [-0.338, -0.341], size: [0.225, 0.125], radius: 0.037}
+  - key: creamer
+    name: creamer
+    lvis: "cream_pitcher"
+    length: [60, 95]
+    attributes: [small, dainty, glazed, full, matching]
+    materials: [porcelain, ceramic, stainless steel]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: ring, center: [-0.298, 0.012], radii: [0.162, 0.231], thickness: 0.081, arc: [90, 270]}
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.24, -0.335], [0.269, -0.335], [0.315, -0.104], [0.384, 0.185], [0.338, 0.382], [0.246, 0.451], [-0.217, 0.451], [-0.309, 0.382], [-0.356, 0.185], [-0.286, -0.104]], z: 1}
+      - name: spout
+        shapes:
+          - {type: polygon, points: [[0.176, -0.335], [0.5, -0.451], [0.431, -0.312], [0.292, -0.104]]}
+  - key: coffee_pot
+    name: coffee pot
+    lvis: coffeepot
+    length: [100, 150]
+    attributes: [full, hot, old-fashioned, large, stovetop]
+    materials: [stainless steel, enamel, glass, aluminium]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: ring, center: [-0.324, 0.043], radii: [0.141, 0.201], thickness: 0.07, arc: [90, 270]}
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.224, -0.269], [0.219, -0.269], [0.299, 0.415], [-0.304, 0.415]], z: 1}
+      - name: spout
+        shapes:
+          - {type: polygon, points: [[0.198, 0.063], [0.44, -0.289], [0.5, -0.269], [0.299, 0.214]]}
+      - name: lid
+        shapes:
+          - {type: ellipse, center: [-0.003, -0.299], radii: [0.221, 0.06], z: 2}
+          - {type: ellipse, center: [-0.003, -0.369], radii: [0.05, 0.045], z: 2}
+  - key: wok
+    name: wok
+    lvis: wok
+    length: [150, 230]
+    attributes: [large, seasoned, heavy, round, well-used]
+    materials: [cast iron, steel, stainless steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, bamboo]
+        shapes:
+          - {type: rect, center: [-0.359, 0.0], size: [0.283, 0.071], radius: 0.03}
+          - {type: rect, center: [-0.217, 0.0], size: [0.061, 0.051]}
+      - name: body
+        shapes:
+          - {type: ellipse, center: [0.136, 0.0], radii: [0.364, 0.364], z: 1}
+          - {type: ring, center: [0.136, 0.0], radii: [0.343, 0.343], thickness: 0.03, z: 2}
+  - key: stockpot
+    name: stockpot
+    lvis: pot
+    length: [110, 170]
+    attributes: [large, heavy, deep, well-used, lidded]
+    materials: [stainless steel, aluminium, enamel]
+    colors: true
+    parts:
+      - name: handles
+        materials: [stainless steel, black plastic]
+        shapes:
+          - {type: rect, center: [-0.433, -0.118], size: [0.135, 0.058], radius: 0.019}
+          - {type: rect, center: [0.433, -0.118], size: [0.135, 0.058], radius: 0.019}
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.055], size: [0.731, 0.596], radius: 0.038, z: 1}
+      - name: lid
+        shapes:
+          - {type: rect, center: [0.0, -0.262], size: [0.769, 0.058], radius: 0.019, z: 2}
+          - {type: rect, center: [0.0, -0.32], size: [0.135, 0.067], radius: 0.019, z: 2}
+  - key: colander
+    name: colander
+    lvis: colander
+    length: [110, 170]
+    attributes: [round, perforated, large, deep, kitchen]
+    materials: [stainless steel, plastic, enamel]
+    colors: true
+    parts:
+      - name: handles
+        shapes:
+          - {type: rect, center: [-0.43, 0.0], size: [0.14, 0.17], radius: 0.05}
+          - {type: rect, center: [0.43, 0.0], size: [0.14, 0.17], radius: 0.05}
+      - name: body
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.37, 0.37], z: 1}
+          - {type: ring, center: [0.0, 0.0], radii: [0.35, 0.35], thickness: 0.025, z: 2}
+          - {type: ring, center: [0.0, 0.0], radii: [0.23, 0.23], thickness: 0.02, z: 2}
+          - {type: ring, center: [0.0, 0.0], radii: [0.12, 0.12], thickness: 0.02, z: 2}
+  - key: strainer
+    name: strainer
+    lvis: strainer
+    length: [110, 170]
+    attributes: [fine, small, kitchen, handy, sturdy]
+    materials: [stainless steel, steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [stainless steel, black plastic, wood]
+        shapes:
+          - {type: rect, center: [-0.284, 0.0], size: [0.412, 0.059], radius: 0.029}
+          - {type: ring, center: [-0.461, 0.0], radii: [0.029, 0.029], thickness: 0.02}
+      - name: rim
+        shapes:
+          - {type: ring, center: [0.235, 0.0], radii: [0.245, 0.245], thickness: 0.039, z: 1}
+      - name: mesh
+        shapes:
+          - {type: ellipse, center: [0.235, 0.0], radii: [0.245, 0.245]}
+          - {type: line, points: [[0.01, 0.0], [0.461, 0.0]], width: 0.01}
+          - {type: line, points: [[0.235, -0.225], [0.235, 0.225]], width: 0.01}
+  - key: can_opener
+    name: can opener
+    lvis: "can_opener"
+    length: [90, 140]
+    attributes: [manual, sturdy, old, handy, kitchen]
+    materials: [stainless steel, steel]
+    colors: false
+    parts:
+      - name: handles
+        materials: [black plastic, plastic, rubber]
+        shapes:
+          - {type: line, points: [[-0.462, -0.067], [0.062, -0.048]], width: 0.076}
+          - {type: line, points: [[-0.462, 0.067], [0.062, 0.048]], width: 0.076}
+      - name: head
+        shapes:
+          - {type: ellipse, center: [0.129, 0.0], radii: [0.114, 0.114], z: 1}
+          - {type: rect, center: [0.338, 0.0], size: [0.248, 0.048], z: 1}
+          - {type: ellipse, center: [0.452, 0.0], radii: [0.048, 0.067], z: 1}
+  - key: funnel
+    name: funnel
+    lvis: funnel
+    length: [75, 115]
+    attributes: [small, kitchen, wide, clean, handy]
+    materials: [plastic, stainless steel, silicone]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.416], [-0.441, -0.416], [0.094, -0.069], [0.094, 0.069], [-0.441, 0.416], [-0.5, 0.416]]}
+      - name: spout
+        shapes:
+          - {type: rect, center: [0.292, 0.0], size: [0.416, 0.099], radius: 0.02}
+  - key: potato_masher
+    name: potato masher
+    lvis: masher
+    length: [110, 170]
+    attributes: [sturdy, kitchen, heavy, old, clean]
+    materials: [stainless steel, steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, plastic]
+        shapes:
+          - {type: rect, center: [-0.296, 0.0], size: [0.408, 0.092], radius: 0.041}
+      - name: head
+        shapes:
+          - {type: line, points: [[-0.092, 0.0], [0.418, -0.204]], width: 0.036}
+          - {type: line, points: [[-0.092, 0.0], [0.418, 0.204]], width: 0.036}
+          - {type: rect, center: [0.459, 0.0], size: [0.082, 0.633], radius: 0.02}
+  - key: nutcracker
+    name: nutcracker
+    lvis: nutcracker
+    length: [90, 140]
+    attributes: [heavy, sturdy, festive, old, hinged]
+    materials: [stainless steel, steel, silver]
+    colors: false
+    parts:
+      - name: handles
+        shapes:
+          - {type: line, points: [[-0.466, -0.106], [0.094, -0.039]], width: 0.068}
+          - {type: line, points: [[-0.466, 0.106], [0.094, 0.039]], width: 0.068}
+      - name: jaws
+        shapes:
+          - {type: polygon, points: [[0.094, -0.072], [0.452, -0.068], [0.5, -0.029], [0.5, 0.029], [0.452, 0.068], [0.094, 0.072]], z: 1}
+          - {type: ellipse, center: [0.307, 0.0], radii: [0.058, 0.029], z: 2}
+  - key: tea_bag
+    name: tea bag
+    lvis: "tea_bag"
+    length: [80, 130]
+    attributes: [used, chamomile, fresh, damp, soggy]
+    materials: [paper]
+    colors: false
+    parts:
+      - name: tag
+        shapes:
+          - {type: rect, center: [-0.397, 0.0], size: [0.206, 0.227], radius: 0.021}
+      - name: string
+        materials: [fabric]
+        color: [236, 232, 220]
+        shapes:
+          - {type: line, points: [[-0.294, 0.0], [-0.139, 0.031], [-0.005, 0.0]], width: 0.031}
+      - name: pouch
+        color: [214, 190, 140]
+        shapes:
+          - {type: rect, center: [0.242, 0.0], size: [0.515, 0.433], radius: 0.031}
+  - key: dish_brush
+    name: dish brush
+    lvis: "scrubbing_brush"
+    length: [100, 160]
+    attributes: [stiff, worn, kitchen, wet, soft]
+    materials: [plastic, bamboo, wood]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: rect, center: [-0.193, 0.0], size: [0.614, 0.089], radius: 0.04}
+      - name: bristles
+        materials: [bristle, nylon]
+        shapes:
+          - {type: ellipse, center: [0.361, 0.0], radii: [0.139, 0.139], z: 1}
+          - {type: rect, center: [0.203, 0.0], size: [0.059, 0.139], radius: 0.02}
+  - key: oven_mitt
+    name: oven mitt
+    lvis: mitten
+    length: [110, 160]
+    attributes: [quilted, padded, thick, stained, heat-resistant]
+    materials: [fabric, silicone, cotton]
+    colors: true
+    parts:
+      - name: cuff
+        shapes:
+          - {type: rect, center: [-0.382, 0.035], size: [0.237, 0.538], radius: 0.054}
+      - name: body
+        shapes:
+          - {type: ellipse, center: [0.134, 0.035], radii: [0.366, 0.301], z: 1}
+      - name: thumb
+        shapes:
+          - {type: ellipse, center: [0.027, -0.212], radii: [0.183, 0.097], angle: -30}
+  - key: dustpan
+    name: dustpan
+    lvis: dustpan
+    length: [120, 180]
+    attributes: [dusty, flat, wide, handy, sturdy]
+    materials: [plastic, black plastic, steel]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: rect, center: [-0.292, 0.0], size: [0.416, 0.089], radius: 0.04}
+      - name: pan
+        shapes:
+          - {type: polygon, points: [[-0.094, -0.257], [0.5, -0.356], [0.5, 0.356], [-0.094, 0.257]], z: 1}
+          - {type: rect, center: [0.47, 0.0], size: [0.059, 0.713], radius: 0.01, z: 2}
+  - key: lemon
+    name: lemon
+    lvis: lemon
+    length: [55, 85]
+    attributes: [juicy, fresh, small, organic, bright]
+    materials: [fresh, ripe]
+    colors: false
+    parts:
+      - name: body
+        color: [236, 210, 60]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.422, 0.304]}
+      - name: tip
+        color: [210, 196, 60]
+        shapes:
+          - {type: ellipse, center: [-0.431, 0.0], radii: [0.069, 0.069]}
+          - {type: ellipse, center: [0.431, 0.0], radii: [0.069, 0.059]}
+  - key: orange
+    name: navel orange
+    lvis: "orange_(fruit)"
+    length: [60, 90]
+    attributes: [juicy, round, sweet, organic, large]
+    materials: [fresh, ripe]
+    colors: false
+    parts:
+      - name: body
+        color: [236, 140, 30]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.5, 0.5]}
+      - name: stem
+        color: [70, 140, 50]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.078, 0.078], z: 1}
+          - {type: ellipse, center: [0.156, -0.111], radii: [0.156, 0.067], angle: -35, z: 1}
+  - key: peach
+    name: peach
+    lvis: peach
+    length: [55, 85]
+    attributes: [juicy, soft, fuzzy, sweet, organic]
+    materials: [fresh, ripe]
+    colors: false
+    parts:
+      - name: body
+        color: [236, 150, 100]
+        shapes:
+          - {type: ellipse, center: [0.067, 0.0], radii: [0.433, 0.412]}
+      - name: stem
+        color: [100, 70, 40]
+        shapes:
+          - {type: line, points: [[-0.325, 0.0], [-0.469, -0.041]], width: 0.062, z: 1}
+      - name: leaf
+        color: [70, 140, 50]
+        shapes:
+          - {type: ellipse, center: [-0.387, 0.144], radii: [0.113, 0.052], angle: 30, z: 1}
+  - key: strawberry
+    name: strawberry
+    lvis: strawberry
+    length: [45, 70]
+    attributes: [juicy, sweet, plump, fresh, organic]
+    materials: [fresh, ripe]
+    colors: false
+    parts:
+      - name: body
+        color: [206, 36, 44]
+        shapes:
+          - {type: polygon, points: [[-0.28, -0.332], [0.012, -0.322], [0.305, -0.195], [0.5, 0.0], [0.305, 0.195], [0.012, 0.322], [-0.28, 0.332], [-0.339, 0.0]]}
+      - name: leaves
+        color: [70, 140, 50]
+        shapes:
+          - {type: ellipse, center: [-0.339, -0.156], radii: [0.137, 0.059], angle: -35, z: 1}
+          - {type: ellipse, center: [-0.339, 0.156], radii: [0.137, 0.059], angle: 35, z: 1}
+          - {type: ellipse, center: [-0.359, 0.0], radii: [0.137, 0.059], z: 1}
+          - {type: line, points: [[-0.378, 0.0], [-0.476, 0.0]], width: 0.049, z: 1}
+  - key: tomato
+    name: tomato
+    lvis: tomato
+    length: [55, 85]
+    attributes: [juicy, round, plump, organic, firm]
+    materials: [fresh, ripe]
+    colors: false
+    parts:
+      - name: body
+        color: [206, 40, 30]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.5, 0.457]}
+      - name: stem
+        color: [70, 140, 50]
+        shapes:
+          - {type: line, points: [[0.0, 0.0], [0.191, 0.0]], width: 0.064, z: 1}
+          - {type: line, points: [[0.0, 0.0], [-0.106, 0.16]], width: 0.064, z: 1}
+          - {type: line, points: [[0.0, 0.0], [-0.106, -0.16]], width: 0.064, z: 1}
+          - {type: line, points: [[0.0, 0.0], [0.064, 0.181]], width: 0.064, z: 1}
+          - {type: line, points: [[0.0, 0.0], [0.064, -0.181]], width: 0.064, z: 1}
+  - key: cucumber
+    name: cucumber
+    lvis: cucumber
+    length: [110, 170]
+    attributes: [long, crisp, organic, firm, fresh]
+    materials: [fresh]
+    colors: false
+    parts:
+      - name: body
+        color: [50, 110, 50]
+        shapes:
+          - {type: rect, center: [0.029, 0.0], size: [0.941, 0.216], radius: 0.098}
+      - name: stem
+        color: [150, 160, 80]
+        shapes:
+          - {type: ellipse, center: [-0.451, 0.0], radii: [0.049, 0.044], z: 1}
+  - key: eggplant
+    name: eggplant
+    lvis: eggplant
+    length: [110, 170]
+    attributes: [glossy, large, firm, organic, long]
+    materials: [fresh, ripe]
+    colors: false
+    parts:
+      - name: body
+        color: [80, 40, 90]
+        shapes:
+          - {type: ellipse, center: [0.116, 0.0], radii: [0.384, 0.222]}
+          - {type: ellipse, center: [-0.187, -0.02], radii: [0.172, 0.141]}
+      - name: cap
+        color: [70, 140, 50]
+        shapes:
+          - {type: polygon, points: [[-0.227, -0.182], [-0.288, -0.081], [-0.369, -0.101], [-0.369, 0.061], [-0.288, 0.04], [-0.227, 0.141], [-0.328, 0.101], [-0.409, 0.03], [-0.409, -0.071], [-0.328, -0.141]], z: 1}
+          - {type: rect, center: [-0.449, -0.02], size: [0.101, 0.061], radius: 0.01, z: 1}
+  - key: bell_pepper
+    name: bell pepper
+    lvis: "bell_pepper"
+    length: [70, 105]
+    attributes: [crisp, shiny, large, organic, firm]
+    materials: [fresh, ripe]
+    colors: [red, yellow, green, orange]
+    parts:
+      - name: body
+        color: [206, 40, 36]
+        shapes:
+          - {type: ellipse, center: [0.056, -0.141], radii: [0.384, 0.222]}
+          - {type: ellipse, center: [0.056, 0.141], radii: [0.384, 0.222]}
+          - {type: ellipse, center: [0.136, 0.0], radii: [0.364, 0.242]}
+      - name: stem
+        color: [70, 140, 50]
+        shapes:
+          - {type: ellipse, center: [-0.308, 0.0], radii: [0.061, 0.162], z: 1}
+          - {type: rect, center: [-0.409, 0.0], size: [0.182, 0.071], radius: 0.02, z: 1}
+  - key: mushroom
+    name: mushroom
+    lvis: mushroom
+    length: [45, 75]
+    attributes: [small, fresh, firm, organic, wild]
+    materials: [fresh]
+    colors: false
+    parts:
+      - name: stem
+        color: [226, 214, 190]
+        shapes:
+          - {type: rect, center: [0.0, 0.19], size: [0.26, 0.36], radius: 0.08}
+      - name: cap
+        color: [176, 140, 104]
+        shapes:
+          - {type: polygon, points: [[-0.5, 0.05], [-0.495, -0.008], [-0.481, -0.064], [-0.459, -0.118], [-0.427, -0.169], [-0.388, -0.216], [-0.341, -0.257], [-0.288, -0.294], [-0.23, -0.323], [-0.167, -0.346], [-0.102, -0.362], [-0.034, -0.37], [0.034, -0.37], [0.102, -0.362], [0.167, -0.346], [0.23, -0.323], [0.288, -0.294], [0.341, -0.257], [0.388, -0.216], [0.427, -0.169], [0.459, -0.118], [0.481, -0.064], [0.495, -0.008], [0.5, 0.05]], z: 1}
+  - key: doughnut
+    name: doughnut
+    lvis: doughnut
+    length: [65, 100]
+    attributes: [glazed, sweet, round, sticky, sugary]
+    materials: [fresh]
+    colors: [pink, white, brown]
+    parts:
+      - name: dough
+        materials: [fresh]
+        color: [206, 146, 82]
+        shapes:
+          - {type: ring, center: [0.0, 0.0], radii: [0.364, 0.364], thickness: 0.273}
+      - name: icing
+        color: [236, 140, 170]
+        shapes:
+          - {type: ring, center: [0.0, 0.0], radii: [0.359, 0.359], thickness: 0.192, z: 1}
+  - key: cupcake
+    name: cupcake
+    lvis: cupcake
+    length: [60, 90]
+    attributes: [sweet, frosted, small, homemade, delicious]
+    materials: [fresh]
+    colors: [pink, white, blue, yellow, brown]
+    parts:
+      - name: wrapper
+        materials: [paper]
+        color: [226, 200, 170]
+        shapes:
+          - {type: polygon, points: [[-0.37, 0.0], [0.37, 0.0], [0.283, 0.5], [-0.283, 0.5]]}
+          - {type: line, points: [[-0.13, 0.022], [-0.109, 0.478]], width: 0.033, z: 1}
+          - {type: line, points: [[0.13, 0.022], [0.109, 0.478]], width: 0.033, z: 1}
+      - name: frosting
+        color: [236, 160, 190]
+        shapes:
+          - {type: ellipse, center: [0.0, -0.065], radii: [0.478, 0.174], z: 1}
+          - {type: ellipse, center: [0.0, -0.239], radii: [0.326, 0.152], z: 1}
+          - {type: ellipse, center: [0.0, -0.391], radii: [0.152, 0.109], z: 1}
+  - key: fountain_pen
+    name: fountain pen
+    lvis: pen
+    length: [90, 140]
+    attributes: [elegant, refillable, vintage, expensive, leaky]
+    materials: [black plastic, plastic, brass, silver]
+    colors: true
+    parts:
+      - name: barrel
+        shapes:
+          - {type: rect, center: [-0.12, 0.014], size: [0.5, 0.085], radius: 0.04}
+          - {type: rect, center: [0.17, 0.014], size: [0.1, 0.065], radius: 0.02}
+      - name: cap
+        shapes:
+          - {type: rect, center: [-0.38, 0.014], size: [0.24, 0.1], radius: 0.045, z: 1}
+          - {type: line, points: [[-0.48, -0.051], [-0.3, -0.051]], width: 0.025, z: 2}
+      - name: nib
+        materials: [gold, steel]
+        shapes:
+          - {type: polygon, points: [[0.21, -0.021], [0.44, 0.002], [0.5, 0.014], [0.44, 0.026], [0.21, 0.049]]}
+  - key: mechanical_pencil
+    name: mechanical pencil
+    lvis: pencil
+    length: [90, 140]
+    attributes: [refillable, slim, new, precise, clicky]
+    materials: [plastic, black plastic, aluminium]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [-0.104, 0.018], size: [0.792, 0.078], radius: 0.031}
+      - name: clip
+        materials: [steel, chrome]
+        shapes:
+          - {type: rect, center: [-0.354, -0.039], size: [0.229, 0.036], radius: 0.01, z: 1}
+      - name: tip
+        materials: [steel, chrome]
+        shapes:
+          - {type: polygon, points: [[0.292, -0.018], [0.458, 0.006], [0.5, 0.018], [0.458, 0.031], [0.292, 0.055]]}
+  - key: highlighter
+    name: highlighter
+    lvis: marker
+    length: [80, 120]
+    attributes: [fluorescent, chunky, new, dry, bright]
+    materials: [plastic]
+    colors: [yellow, green, pink, orange, blue]
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [-0.133, 0.013], size: [0.735, 0.204], radius: 0.061}
+      - name: cap
+        shapes:
+          - {type: rect, center: [0.327, 0.013], size: [0.347, 0.214], radius: 0.061, z: 1}
+          - {type: rect, center: [0.276, -0.099], size: [0.204, 0.041], radius: 0.01, z: 2}
+  - key: crayon
+    name: crayon
+    lvis: crayon
+    length: [60, 95]
+    attributes: [worn, broken, new, blunt, stubby]
+    materials: [wax]
+    colors: true
+    parts:
+      - name: wrapper
+        shapes:
+          - {type: rect, center: [-0.06, 0.0], size: [0.76, 0.14], radius: 0.02}
+          - {type: rect, center: [-0.47, 0.0], size: [0.06, 0.13], radius: 0.02}
+      - name: tip
+        shapes:
+          - {type: polygon, points: [[0.3, -0.065], [0.44, -0.04], [0.5, 0.0], [0.44, 0.04], [0.3, 0.065]]}
+  - key: eraser
+    name: eraser
+    lvis: eraser
+    length: [50, 80]
+    attributes: [small, worn, new, soft, rectangular]
+    materials: [rubber]
+    colors: [pink, white, blue]
+    parts:
+      - name: sleeve
+        materials: [cardboard, paper]
+        shapes:
+          - {type: rect, center: [-0.187, 0.0], size: [0.626, 0.465], radius: 0.02, z: 1}
+      - name: body
+        color: [236, 140, 150]
+        shapes:
+          - {type: rect, center: [0.136, 0.0], size: [0.727, 0.404], radius: 0.061}
+  - key: pencil_sharpener
+    name: pencil sharpener
+    lvis: "pencil_sharpener"
+    length: [45, 70]
+    attributes: [small, handheld, sharp, pocket, old]
+    materials: [plastic, aluminium]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.0], size: [1.0, 0.64], radius: 0.08}
+          - {type: ellipse, center: [-0.22, 0.06], radii: [0.14, 0.14], z: 1}
+      - name: blade
+        materials: [steel]
+        shapes:
+          - {type: rect, center: [0.14, -0.14], size: [0.46, 0.14], radius: 0.01, z: 2}
+          - {type: ellipse, center: [0.14, -0.14], radii: [0.035, 0.035], z: 3}
+  - key: ruler
+    name: ruler
+    lvis: "measuring_stick"
+    length: [150, 230]
+    attributes: [straight, long, flexible, metric, worn]
+    materials: [plastic, wood, stainless steel, clear plastic]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.003], size: [1.0, 0.12], radius: 0.01}
+      - name: markings
+        materials: [black plastic]
+        shapes:
+          - {type: line, points: [[-0.45, -0.057], [-0.45, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.4, -0.057], [-0.4, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.35, -0.057], [-0.35, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.3, -0.057], [-0.3, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.25, -0.057], [-0.25, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.2, -0.057], [-0.2, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.15, -0.057], [-0.15, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.1, -0.057], [-0.1, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.05, -0.057], [-0.05, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[0.0, -0.057], [0.0, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[0.05, -0.057], [0.05, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[0.1, -0.057], [0.1, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[0.15, -0.057], [0.15, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[0.2, -0.057], [0.2, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[0.25, -0.057], [0.25, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[0.3, -0.057], [0.3, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[0.35, -0.057], [0.35, -0.012]], width: 0.012, z: 1}
+          - {type: line, points: [[0.4, -0.057], [0.4, -0.032]], width: 0.012, z: 1}
+          - {type: line, points: [[0.45, -0.057], [0.45, -0.012]], width: 0.012, z: 1}
+  - key: envelope
+    name: envelope
+    lvis: envelope
+    length: [100, 150]
+    attributes: [sealed, stamped, crumpled, unopened, padded]
+    materials: [paper]
+    colors: [white, cream, brown, beige, red, blue]
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.0], size: [1.0, 0.62], radius: 0.01}
+      - name: flap
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.31], [0.5, -0.31], [0.0, 0.06]], z: 1}
+  - key: notepad
+    name: notepad
+    lvis: notepad
+    length: [80, 130]
+    attributes: [lined, blank, small, half-used, new]
+    materials: [paper]
+    colors: [yellow, white, pink, blue, green]
+    parts:
+      - name: pad
+        shapes:
+          - {type: rect, center: [0.05, 0.0], size: [0.9, 0.7], radius: 0.01}
+          - {type: line, points: [[-0.3, -0.24], [0.44, -0.24]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.3, -0.12], [0.44, -0.12]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.3, 0.0], [0.44, 0.0]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.3, 0.12], [0.44, 0.12]], width: 0.012, z: 1}
+          - {type: line, points: [[-0.3, 0.24], [0.44, 0.24]], width: 0.012, z: 1}
+      - name: binding
+        materials: [cardboard, fabric]
+        shapes:
+          - {type: rect, center: [-0.44, 0.0], size: [0.12, 0.72], radius: 0.01, z: 1}
+  - key: binder_clip
+    name: binder clip
+    lvis: clip
+    length: [45, 70]
+    attributes: [small, strong, office, spring-loaded, large]
+    materials: [steel, chrome]
+    colors: false
+    parts:
+      - name: handles
+        shapes:
+          - {type: ring, center: [-0.101, 0.0], radii: [0.372, 0.328], thickness: 0.055, arc: [90, 270]}
+          - {type: ring, center: [-0.101, 0.0], radii: [0.262, 0.219], thickness: 0.055, arc: [90, 270]}
+      - name: body
+        color: [30, 30, 32]
+        shapes:
+          - {type: polygon, points: [[-0.068, -0.393], [0.5, -0.328], [0.5, 0.328], [-0.068, 0.393]], z: 1}
+  - key: tape_roll
+    name: tape roll
+    lvis: "tape_(sticky_cloth_or_paper)"
+    length: [55, 90]
+    attributes: [sticky, half-used, new, wide, masking]
+    materials: [clear plastic, paper, fabric]
+    colors: true
+    parts:
+      - name: outer layer
+        shapes:
+          - {type: ring, center: [0.0, 0.0], radii: [0.388, 0.388], thickness: 0.224}
+      - name: core
+        materials: [cardboard]
+        shapes:
+          - {type: ring, center: [0.0, 0.0], radii: [0.245, 0.245], thickness: 0.071, z: 1}
+  - key: tape_dispenser
+    name: tape dispenser
+    lvis: dispenser
+    length: [85, 130]
+    attributes: [heavy, desktop, office, weighted, full]
+    materials: [plastic, black plastic, clear plastic]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.5, 0.07], [-0.44, -0.08], [-0.1, -0.18], [0.3, -0.18], [0.44, -0.08], [0.5, 0.07], [0.5, 0.22], [-0.5, 0.22]]}
+      - name: roll
+        materials: [clear plastic]
+        shapes:
+          - {type: ring, center: [-0.08, 0.0], radii: [0.18, 0.18], thickness: 0.1, z: 1}
+      - name: cutter
+        materials: [steel]
+        shapes:
+          - {type: polygon, points: [[0.4, -0.12], [0.5, -0.1], [0.5, 0.0], [0.44, -0.04]], z: 1}
+  - key: laptop_computer
+    name: laptop
+    lvis: "laptop_computer"
+    length: [170, 240]
+    attributes: [open, thin, new, powerful, old]
+    materials: [aluminium, plastic, black plastic]
+    colors: true
+    parts:
+      - name: base
+        shapes:
+          - {type: rect, center: [0.0, 0.178], size: [1.0, 0.556], radius: 0.033}
+          - {type: rect, center: [0.0, 0.378], size: [0.289, 0.111], radius: 0.011, z: 1}
+      - name: lid
+        shapes:
+          - {type: rect, center: [0.0, -0.289], size: [1.0, 0.333], radius: 0.033}
+      - name: screen
+        materials: [black plastic]
+        color: [24, 30, 44]
+        shapes:
+          - {type: rect, center: [0.0, -0.289], size: [0.911, 0.267], radius: 0.011, z: 1}
+      - name: keycaps
+        materials: [black plastic]
+        shapes:
+          - {type: rect, center: [0.0, 0.111], size: [0.867, 0.267], radius: 0.011, z: 1}
+  - key: keyboard
+    name: keyboard
+    lvis: "computer_keyboard"
+    length: [180, 250]
+    attributes: [wireless, mechanical, slim, dusty, compact]
+    materials: [plastic, black plastic, white plastic, aluminium]
+    colors: true
+    parts:
+      - name: frame
+        shapes:
+          - {type: rect, center: [0.0, 0.0], size: [1.0, 0.36], radius: 0.03}
+      - name: keycaps
+        materials: [black plastic, white plastic, plastic]
+        shapes:
+          - {type: rect, center: [-0.43, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.352, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.274, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.196, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.118, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.04, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.038, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.116, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.194, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.272, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.35, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.428, -0.12], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.43, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.352, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.274, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.196, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.118, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.04, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.038, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.116, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.194, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.272, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.35, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.428, -0.045], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.43, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.352, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.274, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.196, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.118, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.04, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.038, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.116, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.194, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.272, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.35, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.428, 0.03], size: [0.066, 0.062], radius: 0.01, z: 1}
+          - {type: rect, center: [0.0, 0.11], size: [0.42, 0.06], radius: 0.01, z: 1}
+          - {type: rect, center: [-0.37, 0.11], size: [0.18, 0.06], radius: 0.01, z: 1}
+          - {type: rect, center: [0.37, 0.11], size: [0.18, 0.06], radius: 0.01, z: 1}
+  - key: headphones
+    name: headphones
+    plural: headphones
+    lvis: headset
+    length: [110, 160]
+    attributes: [wireless, noise-cancelling, folded, padded, old]
+    materials: [plastic, black plastic, white plastic, aluminium]
+    colors: true
+    parts:
+      - name: headband
+        shapes:
+          - {type: ring, center: [0.0, 0.075], radii: [0.396, 0.375], thickness: 0.073, arc: [180, 360]}
+      - name: ear pads
+        shapes:
+          - {type: rect, center: [-0.417, 0.18], size: [0.167, 0.312], radius: 0.062, z: 1}
+          - {type: rect, center: [0.417, 0.18], size: [0.167, 0.312], radius: 0.062, z: 1}
+  - key: film_camera
+    name: film camera
+    lvis: camera
+    length: [90, 140]
+    attributes: [compact, vintage, expensive, old, battered]
+    materials: [black plastic, plastic, aluminium, leather]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.04], size: [1.0, 0.6], radius: 0.08}
+          - {type: rect, center: [-0.2, -0.29], size: [0.26, 0.1], radius: 0.03}
+      - name: lens
+        materials: [black plastic]
+        shapes:
+          - {type: ellipse, center: [0.08, 0.07], radii: [0.23, 0.23], z: 1}
+          - {type: ring, center: [0.08, 0.07], radii: [0.14, 0.14], thickness: 0.04, z: 2}
+      - name: button
+        materials: [chrome, black plastic]
+        shapes:
+          - {type: rect, center: [0.3, -0.28], size: [0.13, 0.08], radius: 0.02}
+  - key: alarm_clock
+    name: alarm clock
+    lvis: "alarm_clock"
+    length: [80, 120]
+    attributes: [loud, old-fashioned, ticking, small, vintage]
+    materials: [plastic, steel, brass]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: ellipse, center: [0.0, 0.028], radii: [0.381, 0.381]}
+          - {type: line, points: [[-0.212, 0.336], [-0.297, 0.463]], width: 0.074}
+          - {type: line, points: [[0.212, 0.336], [0.297, 0.463]], width: 0.074}
+      - name: bells
+        materials: [brass, steel, chrome]
+        shapes:
+          - {type: ellipse, center: [-0.286, -0.374], radii: [0.159, 0.106], angle: -35, z: -1}
+          - {type: ellipse, center: [0.286, -0.374], radii: [0.159, 0.106], angle: 35, z: -1}
+          - {type: line, points: [[0.0, -0.342], [0.0, -0.469]], width: 0.042}
+      - name: dial
+        materials: [paper]
+        color: [240, 238, 230]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.028], radii: [0.318, 0.318], z: 1}
+          - {type: line, points: [[0.0, 0.028], [0.0, -0.183]], width: 0.032, z: 2}
+          - {type: line, points: [[0.0, 0.028], [0.148, 0.103]], width: 0.032, z: 2}
+  - key: battery
+    name: battery
+    lvis: battery
+    length: [60, 95]
+    attributes: [rechargeable, new, dead, alkaline, spare]
+    materials: [steel, plastic]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.046, 0.0], size: [0.907, 0.309], radius: 0.041}
+          - {type: rect, center: [0.397, 0.0], size: [0.206, 0.32], radius: 0.021, z: 1}
+      - name: terminal
+        materials: [chrome, steel]
+        shapes:
+          - {type: rect, center: [-0.448, 0.0], size: [0.103, 0.165], radius: 0.021}
+  - key: joystick
+    name: joystick
+    lvis: joystick
+    length: [80, 125]
+    attributes: [arcade, gaming, old, worn, wired]
+    materials: [black plastic, plastic]
+    colors: true
+    parts:
+      - name: stick
+        shapes:
+          - {type: line, points: [[0.0, 0.137], [0.0, -0.302]], width: 0.077}
+          - {type: ellipse, center: [0.0, -0.368], radii: [0.132, 0.132]}
+      - name: base
+        shapes:
+          - {type: rect, center: [0.0, 0.313], size: [0.989, 0.374], radius: 0.088, z: 1}
+          - {type: ellipse, center: [0.33, 0.203], radii: [0.066, 0.044], z: 2}
+  - key: electric_toothbrush
+    name: electric toothbrush
+    lvis: toothbrush
+    length: [100, 150]
+    attributes: [rechargeable, new, used, sleek, soft]
+    materials: [white plastic, plastic]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [-0.197, 0.0], size: [0.606, 0.162], radius: 0.071}
+          - {type: ellipse, center: [-0.056, 0.0], radii: [0.045, 0.045], z: 1}
+      - name: head
+        materials: [white plastic]
+        shapes:
+          - {type: rect, center: [0.177, 0.0], size: [0.202, 0.071], radius: 0.03}
+          - {type: rect, center: [0.399, 0.0], size: [0.202, 0.101], radius: 0.04}
+      - name: bristles
+        materials: [plastic, white plastic]
+        shapes:
+          - {type: rect, center: [0.409, 0.0], size: [0.162, 0.071], radius: 0.02, z: 1}
+  - key: razor
+    name: razor
+    lvis: razorblade
+    length: [80, 130]
+    attributes: [disposable, sharp, new, used, five-blade]
+    materials: [plastic, stainless steel, chrome]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: rect, center: [-0.061, 0.0], size: [0.878, 0.092], radius: 0.041}
+      - name: head
+        shapes:
+          - {type: rect, center: [0.429, 0.0], size: [0.143, 0.367], radius: 0.041, z: 1}
+          - {type: line, points: [[0.469, -0.163], [0.469, 0.163]], width: 0.031, z: 2}
+  - key: lip_balm
+    name: lip balm
+    lvis: "lip_balm"
+    length: [45, 70]
+    attributes: [small, soothing, new, half-used, pocket]
+    materials: [plastic]
+    colors: true
+    parts:
+      - name: tube
+        shapes:
+          - {type: rect, center: [0.14, 0.0], size: [0.72, 0.28], radius: 0.06}
+      - name: cap
+        shapes:
+          - {type: rect, center: [-0.33, 0.0], size: [0.34, 0.3], radius: 0.06, z: 1}
+  - key: shampoo_bottle
+    name: shampoo bottle
+    lvis: shampoo
+    length: [100, 150]
+    attributes: [half-empty, full, travel-size, new, slippery]
+    materials: [plastic, white plastic, clear plastic]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.116, 0.0], size: [0.768, 0.424], radius: 0.121}
+      - name: cap
+        materials: [white plastic, black plastic, plastic]
+        shapes:
+          - {type: rect, center: [-0.379, 0.0], size: [0.242, 0.303], radius: 0.04}
+  - key: hand_mirror
+    name: hand mirror
+    lvis: mirror
+    length: [110, 170]
+    attributes: [round, antique, small, ornate, handheld]
+    materials: [plastic, silver, brass, wood]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: rect, center: [-0.322, 0.0], size: [0.356, 0.089], radius: 0.04}
+          - {type: rect, center: [-0.124, 0.0], size: [0.079, 0.099], radius: 0.02}
+      - name: frame
+        shapes:
+          - {type: ring, center: [0.193, 0.0], radii: [0.277, 0.238], thickness: 0.059, z: 1}
+      - name: glass
+        materials: [glass]
+        shapes:
+          - {type: ellipse, center: [0.193, 0.0], radii: [0.267, 0.228]}
+  - key: nail_file
+    name: nail file
+    lvis: nailfile
+    length: [85, 130]
+    attributes: [slim, worn, small, double-sided, handy]
+    materials: [steel, paper, glass]
+    colors: false
+    parts:
+      - name: grip
+        materials: [plastic, rubber]
+        shapes:
+          - {type: rect, center: [-0.36, 0.0], size: [0.28, 0.11], radius: 0.05}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.22, -0.05], [0.44, -0.05], [0.5, 0.0], [0.44, 0.05], [-0.22, 0.05]]}
+  - key: adjustable_wrench
+    name: adjustable wrench
+    lvis: wrench
+    length: [110, 170]
+    attributes: [heavy, adjustable, greasy, sturdy, old]
+    materials: [steel, chrome, stainless steel]
+    colors: false
+    parts:
+      - name: handle
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.035], [0.15, -0.05], [0.15, 0.07], [-0.5, 0.055]]}
+          - {type: ellipse, center: [-0.42, 0.01], radii: [0.025, 0.025], z: 1}
+      - name: head
+        shapes:
+          - {type: polygon, points: [[0.1, -0.07], [0.2, -0.15], [0.42, -0.15], [0.5, -0.09], [0.5, -0.03], [0.34, -0.03], [0.34, 0.05], [0.48, 0.05], [0.48, 0.11], [0.4, 0.15], [0.2, 0.14], [0.1, 0.09]], z: 1}
+  - key: wire_cutters
+    name: wire cutters
+    plural: wire cutters
+    lvis: pliers
+    length: [90, 140]
+    attributes: [insulated, sharp, small, sturdy, heavy-duty]
+    materials: [plastic, rubber, black plastic]
+    colors: true
+    parts:
+      - name: handles
+        shapes:
+          - {type: line, points: [[-0.032, -0.03], [-0.456, -0.138]], width: 0.089}
+          - {type: line, points: [[-0.032, 0.03], [-0.456, 0.138]], width: 0.089}
+      - name: jaws
+        materials: [steel, chrome]
+        shapes:
+          - {type: polygon, points: [[-0.012, -0.079], [0.303, -0.069], [0.5, 0.0], [0.303, 0.069], [-0.012, 0.079]], z: 1}
+          - {type: ellipse, center: [0.007, 0.0], radii: [0.074, 0.074], z: 1}
+  - key: hatchet
+    name: hatchet
+    lvis: ax
+    length: [110, 170]
+    attributes: [sharp, heavy, old, rusty, camping]
+    materials: [steel, iron]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, oak, black plastic]
+        shapes:
+          - {type: rect, center: [-0.05, -0.09], size: [0.9, 0.09], radius: 0.04}
+      - name: head
+        shapes:
+          - {type: polygon, points: [[0.32, -0.21], [0.46, -0.21], [0.46, -0.05], [0.5, 0.21], [0.28, 0.21], [0.34, 0.01], [0.32, -0.01]], z: 1}
+  - key: crowbar
+    name: crowbar
+    lvis: crowbar
+    length: [130, 200]
+    attributes: [heavy, long, rusty, sturdy, old]
+    materials: [steel, iron]
+    colors: [red, black, blue, grey]
+    parts:
+      - name: shaft
+        shapes:
+          - {type: rect, center: [-0.045, -0.108], size: [0.812, 0.059], radius: 0.02}
+          - {type: polygon, points: [[-0.45, -0.137], [-0.5, -0.118], [-0.5, -0.088], [-0.45, -0.078]]}
+      - name: claw
+        shapes:
+          - {type: ring, center: [0.371, -0.009], radii: [0.099, 0.099], thickness: 0.059, arc: [-90, 90]}
+          - {type: line, points: [[0.371, 0.09], [0.272, 0.11]], width: 0.054}
+  - key: hacksaw
+    name: hacksaw
+    lvis: handsaw
+    length: [130, 200]
+    attributes: [sharp, sturdy, metal-cutting, old, fine-toothed]
+    materials: [steel, aluminium]
+    colors: true
+    parts:
+      - name: handle
+        materials: [black plastic, rubber, plastic]
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.051], [-0.357, -0.122], [-0.296, 0.204], [-0.439, 0.224]]}
+      - name: frame
+        shapes:
+          - {type: line, points: [[-0.357, -0.082], [-0.357, -0.204], [0.48, -0.204], [0.48, 0.102]], width: 0.041}
+      - name: blade
+        materials: [steel]
+        shapes:
+          - {type: rect, center: [0.061, 0.082], size: [0.837, 0.051]}
+  - key: rasp
+    name: rasp
+    lvis: "file_(tool)"
+    length: [110, 170]
+    attributes: [coarse, rough, old, woodworking, long]
+    materials: [steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, plastic]
+        shapes:
+          - {type: rect, center: [-0.36, 0.0], size: [0.28, 0.1], radius: 0.045}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.22, -0.05], [0.46, -0.035], [0.5, 0.0], [0.46, 0.035], [-0.22, 0.05]]}
+  - key: toolbox
+    name: toolbox
+    lvis: toolbox
+    length: [130, 200]
+    attributes: [heavy, full, battered, portable, sturdy]
+    materials: [plastic, steel, aluminium]
+    colors: true
+    parts:
+      - name: handle
+        materials: [black plastic, steel]
+        shapes:
+          - {type: ring, center: [0.0, -0.23], radii: [0.26, 0.14], thickness: 0.06, arc: [180, 360]}
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.12], size: [1.0, 0.56], radius: 0.04, z: 1}
+          - {type: rect, center: [0.0, -0.18], size: [1.0, 0.08], radius: 0.03, z: 1}
+      - name: latch
+        materials: [steel, chrome]
+        shapes:
+          - {type: rect, center: [0.0, -0.1], size: [0.12, 0.12], radius: 0.02, z: 2}
+  - key: lantern
+    name: lantern
+    lvis: lantern
+    length: [90, 140]
+    attributes: [old, camping, rusty, battery-powered, vintage]
+    materials: [steel, black plastic, brass]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: ring, center: [0.0, -0.304], radii: [0.217, 0.174], thickness: 0.043, arc: [180, 360]}
+      - name: globe
+        materials: [glass]
+        shapes:
+          - {type: rect, center: [0.0, 0.087], size: [0.478, 0.565], radius: 0.109}
+      - name: frame
+        shapes:
+          - {type: rect, center: [0.0, 0.435], size: [0.609, 0.13], radius: 0.033, z: 1}
+          - {type: polygon, points: [[-0.304, -0.196], [0.304, -0.196], [0.13, -0.304], [-0.13, -0.304]], z: 1}
+  - key: candlestick
+    name: candlestick
+    lvis: "candle_holder"
+    length: [90, 140]
+    attributes: [tall, ornate, antique, polished, heavy]
+    materials: [brass, silver, glass, wood]
+    colors: false
+    parts:
+      - name: stem
+        shapes:
+          - {type: rect, center: [0.041, 0.0], size: [0.714, 0.102], radius: 0.031}
+          - {type: ellipse, center: [0.112, 0.0], radii: [0.051, 0.092]}
+          - {type: ellipse, center: [-0.163, 0.0], radii: [0.041, 0.082]}
+      - name: base
+        shapes:
+          - {type: polygon, points: [[0.337, -0.082], [0.5, -0.265], [0.5, 0.265], [0.337, 0.082]]}
+      - name: socket
+        shapes:
+          - {type: rect, center: [-0.418, 0.0], size: [0.163, 0.245], radius: 0.031}
+          - {type: rect, center: [-0.316, 0.0], size: [0.041, 0.367], radius: 0.01}
+  - key: lighter
+    name: lighter
+    lvis: igniter
+    length: [55, 85]
+    attributes: [refillable, disposable, small, old, pocket]
+    materials: [plastic, clear plastic, chrome]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.12, 0.01], size: [0.76, 0.42], radius: 0.08}
+      - name: top
+        materials: [chrome, steel, black plastic]
+        shapes:
+          - {type: rect, center: [-0.36, 0.01], size: [0.28, 0.4], radius: 0.04}
+          - {type: ellipse, center: [-0.32, -0.13], radii: [0.09, 0.09], z: 1}
+  - key: whistle
+    name: whistle
+    lvis: whistle
+    length: [50, 80]
+    attributes: [loud, small, shiny, sports, old]
+    materials: [plastic, steel, brass]
+    colors: true
+    parts:
+      - name: mouthpiece
+        shapes:
+          - {type: rect, center: [-0.23, -0.18], size: [0.54, 0.17], radius: 0.04}
+      - name: body
+        shapes:
+          - {type: ellipse, center: [0.18, 0.0], radii: [0.32, 0.3], z: 1}
+          - {type: ellipse, center: [0.18, 0.0], radii: [0.08, 0.08], z: 2}
+  - key: hand_bell
+    name: hand bell
+    lvis: bell
+    length: [80, 120]
+    attributes: [loud, old, shiny, small, school]
+    materials: [brass, silver, steel]
+    colors: false
+    parts:
+      - name: handle
+        materials: [wood, black plastic, walnut]
+        shapes:
+          - {type: rect, center: [-0.34, 0.0], size: [0.32, 0.12], radius: 0.05}
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.18, -0.12], [0.1, -0.2], [0.34, -0.34], [0.5, -0.38], [0.5, 0.38], [0.34, 0.34], [0.1, 0.2], [-0.18, 0.12]]}
+  - key: pocket_watch
+    name: pocket watch
+    lvis: "pocket_watch"
+    length: [60, 95]
+    attributes: [antique, ticking, engraved, small, vintage]
+    materials: [gold, silver, brass]
+    colors: false
+    parts:
+      - name: case
+        shapes:
+          - {type: ellipse, center: [0.121, 0.0], radii: [0.379, 0.379]}
+      - name: bow
+        shapes:
+          - {type: ring, center: [-0.378, 0.0], radii: [0.1, 0.1], thickness: 0.045}
+          - {type: rect, center: [-0.268, 0.0], size: [0.07, 0.11], radius: 0.02}
+      - name: dial
+        materials: [paper]
+        color: [240, 238, 228]
+        shapes:
+          - {type: ellipse, center: [0.121, 0.0], radii: [0.319, 0.319], z: 1}
+          - {type: line, points: [[0.121, 0.0], [-0.059, -0.04]], width: 0.03, z: 2}
+          - {type: line, points: [[0.121, 0.0], [0.181, 0.16]], width: 0.025, z: 2}
+  - key: tea_light
+    name: tea light
+    lvis: candle
+    length: [55, 80]
+    attributes: [small, unlit, scented, half-burnt, new]
+    materials: [aluminium]
+    colors: false
+    parts:
+      - name: holder
+        shapes:
+          - {type: ring, center: [0.0, 0.0], radii: [0.46, 0.46], thickness: 0.08}
+      - name: wax
+        materials: [wax]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.42, 0.42], z: -1}
+      - name: wick
+        materials: [fabric]
+        color: [40, 36, 32]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.09, 0.09], z: 1}
+  - key: car_key
+    name: car key
+    lvis: key
+    length: [70, 110]
+    attributes: [spare, electronic, worn, new, remote]
+    materials: [stainless steel, steel, chrome]
+    colors: false
+    parts:
+      - name: fob
+        materials: [black plastic]
+        shapes:
+          - {type: rect, center: [-0.3, 0.0], size: [0.4, 0.3], radius: 0.1}
+          - {type: ellipse, center: [-0.34, 0.0], radii: [0.06, 0.06], z: 1}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.12, -0.05], [0.45, -0.05], [0.5, 0.0], [0.45, 0.05], [-0.12, 0.05]]}
+  - key: mason_jar
+    name: mason jar
+    lvis: jar
+    length: [75, 115]
+    attributes: [empty, sealed, full, old, large]
+    materials: [glass, tinted glass]
+    colors: false
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.076, 0.0], size: [0.848, 0.707], radius: 0.101}
+      - name: lid
+        materials: [aluminium, brass, white plastic]
+        shapes:
+          - {type: rect, center: [-0.419, 0.0], size: [0.141, 0.626], radius: 0.03}
+          - {type: rect, center: [-0.48, 0.0], size: [0.04, 0.566], radius: 0.01}
+  - key: baseball
+    name: baseball
+    lvis: baseball
+    length: [50, 80]
+    attributes: [worn, new, signed, scuffed, official]
+    materials: [leather]
+    colors: false
+    parts:
+      - name: body
+        color: [236, 232, 220]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.5, 0.5]}
+      - name: seams
+        color: [200, 40, 40]
+        shapes:
+          - {type: ring, center: [-0.5, 0.0], radii: [0.3, 0.36], thickness: 0.05, arc: [-60, 60], z: 1}
+          - {type: ring, center: [0.5, 0.0], radii: [0.3, 0.36], thickness: 0.05, arc: [120, 240], z: 1}
+  - key: baseball_bat
+    name: baseball bat
+    lvis: "baseball_bat"
+    length: [170, 240]
+    attributes: [heavy, long, old, signed, scuffed]
+    materials: [wood, aluminium, oak]
+    colors: false
+    parts:
+      - name: handle
+        shapes:
+          - {type: rect, center: [-0.294, 0.0], size: [0.397, 0.055], radius: 0.025}
+          - {type: ellipse, center: [-0.482, 0.0], radii: [0.018, 0.05]}
+      - name: barrel
+        shapes:
+          - {type: polygon, points: [[-0.095, -0.03], [0.302, -0.06], [0.48, -0.064], [0.5, -0.05], [0.5, 0.05], [0.48, 0.064], [0.302, 0.06], [-0.095, 0.03]]}
+  - key: soccer_ball
+    name: soccer ball
+    lvis: "soccer_ball"
+    length: [70, 105]
+    attributes: [worn, new, scuffed, inflated, muddy]
+    materials: [leather, rubber, plastic]
+    colors: false
+    parts:
+      - name: body
+        color: [240, 240, 236]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.5, 0.5]}
+      - name: patches
+        color: [30, 30, 32]
+        shapes:
+          - {type: polygon, points: [[0.0, -0.13], [0.124, -0.04], [0.076, 0.105], [-0.076, 0.105], [-0.124, -0.04]], z: 1}
+          - {type: polygon, points: [[-0.1, -0.37], [-0.031, -0.465], [0.081, -0.429], [0.081, -0.311], [-0.031, -0.275]], z: 1}
+          - {type: polygon, points: [[0.321, -0.209], [0.433, -0.173], [0.433, -0.056], [0.321, -0.019], [0.252, -0.114]], z: 1}
+          - {type: polygon, points: [[0.298, 0.241], [0.298, 0.358], [0.187, 0.394], [0.117, 0.299], [0.187, 0.204]], z: 1}
+          - {type: polygon, points: [[-0.137, 0.358], [-0.248, 0.394], [-0.317, 0.299], [-0.248, 0.204], [-0.137, 0.241]], z: 1}
+          - {type: polygon, points: [[-0.383, -0.019], [-0.452, -0.114], [-0.383, -0.209], [-0.271, -0.173], [-0.271, -0.056]], z: 1}
+  - key: basketball
+    name: basketball
+    lvis: basketball
+    length: [80, 110]
+    attributes: [worn, bouncy, new, grippy, inflated]
+    materials: [rubber, leather]
+    colors: false
+    parts:
+      - name: body
+        color: [210, 110, 40]
+        shapes:
+          - {type: ellipse, center: [0.0, 0.0], radii: [0.495, 0.495]}
+      - name: seams
+        color: [30, 28, 26]
+        shapes:
+          - {type: line, points: [[-0.485, 0.0], [0.485, 0.0]], width: 0.03, z: 1}
+          - {type: line, points: [[0.0, -0.485], [0.0, 0.485]], width: 0.03, z: 1}
+          - {type: ring, center: [-0.495, 0.0], radii: [0.297, 0.396], thickness: 0.03, arc: [-55, 55], z: 1}
+          - {type: ring, center: [0.495, 0.0], radii: [0.297, 0.396], thickness: 0.03, arc: [125, 235], z: 1}
+  - key: dumbbell
+    name: dumbbell
+    lvis: dumbbell
+    length: [90, 140]
+    attributes: [heavy, small, worn, hexagonal, light]
+    materials: [cast iron, rubber, plastic]
+    colors: true
+    parts:
+      - name: handle
+        materials: [chrome, steel]
+        shapes:
+          - {type: rect, center: [0.0, 0.0], size: [0.595, 0.119], radius: 0.036}
+      - name: weights
+        shapes:
+          - {type: rect, center: [-0.417, 0.0], size: [0.167, 0.548], radius: 0.048}
+          - {type: rect, center: [0.417, 0.0], size: [0.167, 0.548], radius: 0.048}
+          - {type: rect, center: [-0.31, 0.0], size: [0.071, 0.357], radius: 0.024}
+          - {type: rect, center: [0.31, 0.0], size: [0.071, 0.357], radius: 0.024}
+  - key: ping_pong_paddle
+    name: ping-pong paddle
+    lvis: racket
+    length: [100, 150]
+    attributes: [worn, new, lightweight, grippy, old]
+    materials: [rubber]
+    colors: [red, black]
+    parts:
+      - name: handle
+        materials: [wood, bamboo]
+        shapes:
+          - {type: rect, center: [-0.34, 0.0], size: [0.32, 0.1], radius: 0.04}
+          - {type: rect, center: [-0.17, 0.0], size: [0.06, 0.14], radius: 0.02}
+      - name: blade
+        color: [196, 40, 40]
+        shapes:
+          - {type: ellipse, center: [0.17, 0.0], radii: [0.33, 0.3], z: 1}
+  - key: toy_car
+    name: toy car
+    lvis: toy
+    length: [60, 100]
+    attributes: [small, shiny, battered, vintage, miniature]
+    materials: [plastic, steel]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.0], size: [1.0, 0.489], radius: 0.156, z: 1}
+      - name: wheels
+        materials: [rubber]
+        shapes:
+          - {type: rect, center: [-0.311, -0.267], size: [0.2, 0.111], radius: 0.033}
+          - {type: rect, center: [0.311, -0.267], size: [0.2, 0.111], radius: 0.033}
+          - {type: rect, center: [-0.311, 0.267], size: [0.2, 0.111], radius: 0.033}
+          - {type: rect, center: [0.311, 0.267], size: [0.2, 0.111], radius: 0.033}
+      - name: windows
+        materials: [tinted glass]
+        shapes:
+          - {type: rect, center: [0.044, 0.0], size: [0.356, 0.378], radius: 0.056, z: 2}
+  - key: rubber_duck
+    name: rubber duck
+    lvis: toy
+    length: [55, 90]
+    attributes: [squeaky, small, cute, bath, floating]
+    materials: [rubber, plastic]
+    colors: [yellow, pink, white, blue]
+    parts:
+      - name: body
+        color: [240, 210, 50]
+        shapes:
+          - {type: ellipse, center: [0.084, 0.109], radii: [0.396, 0.277]}
+          - {type: polygon, points: [[0.381, -0.01], [0.5, -0.168], [0.46, 0.089]]}
+      - name: head
+        color: [240, 210, 50]
+        shapes:
+          - {type: ellipse, center: [-0.193, -0.188], radii: [0.198, 0.198], z: 1}
+          - {type: ellipse, center: [-0.233, -0.248], radii: [0.035, 0.035], z: 2}
+      - name: beak
+        materials: [plastic]
+        color: [236, 130, 30]
+        shapes:
+          - {type: ellipse, center: [-0.411, -0.139], radii: [0.089, 0.05], z: 2}
+  - key: piggy_bank
+    name: piggy bank
+    lvis: "piggy_bank"
+    length: [80, 120]
+    attributes: [cute, heavy, full, glossy, small]
+    materials: [ceramic, porcelain, plastic]
+    colors: true
+    parts:
+      - name: body
+        shapes:
+          - {type: ellipse, center: [0.048, 0.005], radii: [0.452, 0.323], z: 1}
+          - {type: polygon, points: [[-0.231, -0.253], [-0.296, -0.425], [-0.102, -0.296]], z: 1}
+          - {type: rect, center: [0.027, -0.285], size: [0.172, 0.027], z: 2}
+      - name: snout
+        shapes:
+          - {type: ellipse, center: [-0.425, 0.027], radii: [0.075, 0.108], z: 2}
+      - name: legs
+        shapes:
+          - {type: rect, center: [-0.21, 0.349], size: [0.097, 0.129], radius: 0.022}
+          - {type: rect, center: [-0.038, 0.36], size: [0.097, 0.129], radius: 0.022}
+          - {type: rect, center: [0.156, 0.36], size: [0.097, 0.129], radius: 0.022}
+          - {type: rect, center: [0.306, 0.349], size: [0.097, 0.129], radius: 0.022}
+  - key: glove
+    name: glove
+    lvis: glove
+    length: [90, 140]
+    attributes: [warm, worn, lined, thick, odd]
+    materials: [leather, wool, rubber, cotton]
+    colors: true
+    parts:
+      - name: cuff
+        shapes:
+          - {type: rect, center: [-0.379, 0.075], size: [0.241, 0.402], radius: 0.06}
+      - name: palm
+        shapes:
+          - {type: rect, center: [-0.078, 0.095], size: [0.422, 0.442], radius: 0.121, z: 1}
+      - name: fingers
+        shapes:
+          - {type: line, points: [[0.103, -0.075], [0.455, -0.075]], width: 0.09}
+          - {type: line, points: [[0.103, 0.025], [0.455, 0.025]], width: 0.09}
+          - {type: line, points: [[0.103, 0.126], [0.455, 0.126]], width: 0.09}
+          - {type: line, points: [[0.103, 0.226], [0.455, 0.226]], width: 0.09}
+          - {type: line, points: [[-0.038, -0.106], [0.103, -0.266]], width: 0.101}
+  - key: sock
+    name: sock
+    lvis: sock
+    length: [100, 150]
+    attributes: [striped, odd, warm, thick, new]
+    materials: [cotton, wool]
+    colors: true
+    parts:
+      - name: cuff
+        shapes:
+          - {type: rect, center: [-0.431, -0.174], size: [0.138, 0.295], radius: 0.029, z: 1}
+      - name: leg
+        shapes:
+          - {type: rect, center: [-0.107, -0.174], size: [0.589, 0.275], radius: 0.059}
+      - name: foot
+        shapes:
+          - {type: rect, center: [0.247, 0.042], size: [0.491, 0.275], radius: 0.128, angle: 55}
+  - key: baseball_cap
+    name: baseball cap
+    lvis: "baseball_cap"
+    length: [100, 150]
+    attributes: [faded, adjustable, old, sporty, new]
+    materials: [cotton, canvas, wool]
+    colors: true
+    parts:
+      - name: brim
+        shapes:
+          - {type: ellipse, center: [0.235, 0.0], radii: [0.265, 0.327], z: -1}
+      - name: crown
+        shapes:
+          - {type: ellipse, center: [-0.112, 0.0], radii: [0.388, 0.367]}
+          - {type: ellipse, center: [-0.112, 0.0], radii: [0.041, 0.041], z: 1}
+          - {type: line, points: [[-0.112, 0.0], [0.255, 0.0]], width: 0.015, z: 1}
+          - {type: line, points: [[-0.112, 0.0], [-0.418, -0.204]], width: 0.015, z: 1}
+          - {type: line, points: [[-0.112, 0.0], [-0.418, 0.204]], width: 0.015, z: 1}
+  - key: belt
+    name: belt
+    lvis: belt
+    length: [170, 240]
+    attributes: [long, worn, thin, braided, new]
+    materials: [leather, canvas, fabric]
+    colors: [black, brown, beige, navy, grey]
+    parts:
+      - name: buckle
+        materials: [brass, silver, steel, chrome]
+        shapes:
+          - {type: ring, center: [-0.419, 0.0], radii: [0.066, 0.092], thickness: 0.029, z: 1}
+          - {type: line, points: [[-0.481, 0.0], [-0.348, 0.0]], width: 0.015, z: 1}
+      - name: strap
+        shapes:
+          - {type: rect, center: [0.061, 0.0], size: [0.878, 0.092], radius: 0.02}
+          - {type: ellipse, center: [0.194, 0.0], radii: [0.01, 0.01], z: 1}
+          - {type: ellipse, center: [0.255, 0.0], radii: [0.01, 0.01], z: 1}
+          - {type: ellipse, center: [0.316, 0.0], radii: [0.01, 0.01], z: 1}
+          - {type: ellipse, center: [0.377, 0.0], radii: [0.01, 0.01], z: 1}
+  - key: necktie
+    name: necktie
+    lvis: necktie
+    length: [130, 200]
+    attributes: [striped, narrow, patterned, formal, loosened]
+    materials: [silk, fabric]
+    colors: true
+    parts:
+      - name: knot
+        shapes:
+          - {type: polygon, points: [[-0.5, -0.06], [-0.38, -0.08], [-0.38, 0.08], [-0.5, 0.06]], z: 1}
+      - name: blade
+        shapes:
+          - {type: polygon, points: [[-0.38, -0.05], [0.36, -0.11], [0.5, 0.0], [0.36, 0.11], [-0.38, 0.05]]}
+  - key: handbag
+    name: handbag
+    lvis: handbag
+    length: [100, 150]
+    attributes: [stylish, small, designer, worn, elegant]
+    materials: [leather, canvas, fabric]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: ring, center: [0.0, -0.105], radii: [0.26, 0.26], thickness: 0.06, arc: [180, 360]}
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.44, -0.105], [0.44, -0.105], [0.5, 0.395], [-0.5, 0.395]], z: 1}
+      - name: clasp
+        materials: [gold, silver, brass]
+        shapes:
+          - {type: rect, center: [0.0, -0.035], size: [0.12, 0.09], radius: 0.02, z: 2}
+  - key: flip_flop
+    name: flip-flop
+    plural: flip-flops
+    lvis: "flip-flop_(sandal)"
+    length: [100, 150]
+    attributes: [worn, sandy, comfortable, cheap, new]
+    materials: [rubber, foam, plastic]
+    colors: true
+    parts:
+      - name: strap
+        shapes:
+          - {type: line, points: [[0.3, 0.0], [-0.06, -0.15]], width: 0.05, z: 1}
+          - {type: line, points: [[0.3, 0.0], [-0.06, 0.15]], width: 0.05, z: 1}
+          - {type: ellipse, center: [0.3, 0.0], radii: [0.035, 0.035], z: 2}
+      - name: sole
+        shapes:
+          - {type: ellipse, center: [0.22, 0.0], radii: [0.28, 0.19]}
+          - {type: ellipse, center: [-0.24, 0.0], radii: [0.26, 0.15]}
+          - {type: rect, center: [0.0, 0.0], size: [0.4, 0.3], radius: 0.05}
+  - key: tote_bag
+    name: tote bag
+    lvis: "tote_bag"
+    length: [110, 170]
+    attributes: [roomy, reusable, empty, printed, sturdy]
+    materials: [canvas, cotton, fabric]
+    colors: true
+    parts:
+      - name: handles
+        shapes:
+          - {type: ring, center: [-0.17, -0.245], radii: [0.128, 0.234], thickness: 0.043, arc: [180, 360]}
+          - {type: ring, center: [0.17, -0.245], radii: [0.128, 0.234], thickness: 0.043, arc: [180, 360]}
+      - name: body
+        shapes:
+          - {type: rect, center: [0.0, 0.128], size: [0.851, 0.745], radius: 0.021, z: 1}
+  - key: watering_can
+    name: watering can
+    lvis: "watering_can"
+    length: [120, 180]
+    attributes: [large, old, dented, full, garden]
+    materials: [plastic, steel, copper]
+    colors: true
+    parts:
+      - name: handle
+        shapes:
+          - {type: ring, center: [-0.191, -0.148], radii: [0.272, 0.247], thickness: 0.074, arc: [180, 360]}
+      - name: body
+        shapes:
+          - {type: rect, center: [-0.191, 0.148], size: [0.618, 0.569], radius: 0.062, z: 1}
+      - name: spout
+        shapes:
+          - {type: line, points: [[0.056, 0.321], [0.39, -0.247]], width: 0.074}
+          - {type: ellipse, center: [0.427, -0.309], radii: [0.062, 0.099], angle: -30}
+  - key: flowerpot
+    name: flowerpot
+    lvis: flowerpot
+    length: [80, 120]
+    attributes: [empty, small, cracked, round, garden]
+    materials: [terracotta, ceramic, plastic]
+    colors: true
+    parts:
+      - name: rim
+        shapes:
+          - {type: rect, center: [0.0, -0.372], size: [1.0, 0.156], radius: 0.033, z: 1}
+      - name: body
+        shapes:
+          - {type: polygon, points: [[-0.444, -0.306], [0.444, -0.306], [0.333, 0.45], [-0.333, 0.45]]}
+  - key: shears
+    name: shears
+    plural: shears
+    lvis: shears
+    length: [130, 200]
+    attributes: [sharp, heavy, garden, rusty, long]
+    materials: [steel, stainless steel]
+    colors: false
+    parts:
+      - name: handles
+        materials: [wood, plastic, rubber]
+        shapes:
+          - {type: line, points: [[-0.457, -0.096], [-0.026, -0.024]], width: 0.086}
+          - {type: line, points: [[-0.457, 0.096], [-0.026, 0.024]], width: 0.086}
+      - name: blades
+        shapes:
+          - {type: polygon, points: [[-0.026, -0.048], [0.5, -0.01], [0.481, 0.013], [-0.026, 0.029]], z: 1}
+          - {type: polygon, points: [[-0.026, 0.048], [0.5, 0.01], [0.481, -0.013], [-0.026, -0.029]], z: 1}
+          - {type: ellipse, center: [0.022, 0.0], radii: [0.038, 0.038], z: 2}

@@ -70,6 +70,10 @@ materials:
   bristle:          {color: [220, 206, 176], jitter: 14, texture: fabric, alpha: 1.0}
   foam:             {color: [236, 206, 90], jitter: 14, texture: speckle, alpha: 1.0}
   nylon:            {color: [236, 234, 222], jitter: 8, texture: flat, alpha: 1.0}
+  cotton:           {color: null, jitter: 12, texture: fabric, alpha: 1.0}
+  wool:             {color: null, jitter: 14, texture: fabric, alpha: 1.0}
+  silk:             {color: null, jitter: 8, texture: plastic, alpha: 1.0}
+  terracotta:       {color: [184, 96, 60], jitter: 12, texture: ceramic, alpha: 1.0}
   # natural condition words (colour from the catalog part; see header)
   fresh:            {color: null, jitter: 10, texture: speckle, alpha: 1.0}
   ripe:             {color: null, jitter: 10, texture: speckle, alpha: 1.0}

@@ -295,7 +295,7 @@ def _shard_rows(depth_mm):
     rows = []
     for i, depth in enumerate([{"bytes": encode_depth_png(depth_mm), "path": "s0_depth.png"}, None]):
         scene = {"id": f"s{i}", "index": i, "description": "a block", "surface": "a table", "backend": "hand",
-                 "model": None, "nearest_id": None, "nearest_score": None,
+                 "model": None, "prompt": None, "nearest_id": None, "nearest_score": None,
                  "objects": [{"name": "block", "phrase": "block", "attributes": [], "material": None, "color": None,
                               "parts": ["body"]}],
                  "instructions": [{"text": "Give me the block.", "level": "object", "object_index": 0,

@@ -89,7 +89,7 @@ def test_exact_output_tea_bag():
         "description": "A Tea Bag rests on the saucer beside a white ceramic mug on a wooden serving tray.",
         "surface": "a wooden serving tray",
         "objects": [
-            {"key": None, "name": "tea bag", "phrase": "tea bag", "attributes": [], "material": None,
+            {"key": "tea_bag", "name": "tea bag", "phrase": "tea bag", "attributes": [], "material": None,
              "color": None, "parts": ["tag", "string", "pouch"]},
             {"key": "mug", "name": "mug", "phrase": "white ceramic mug", "attributes": ["glossy"],
              "material": "ceramic", "color": "white", "parts": ["handle", "body"]},
@@ -296,33 +296,11 @@ def to_reply(scene: dict) -> str:
     })
 
 
-def template_slip(scene: dict) -> str | None:
-    """The reason a template scene is refused because of a catalog slip (reported to the lead), else None.
-
-    Slips in prompts/catalog.yaml: "ball" lists the part "ball" (the object itself), and some parts are also
-    catalog objects ("bowl" of a spoon or wine glass, "cup" of a measuring cup, "bottle" of a perfume bottle),
-    ambiguous when both are drawn into one scene.
-    """
-    names = [o["name"] for o in scene["objects"]]
-    for i, o in enumerate(scene["objects"]):
-        if o["name"] in o["parts"]:
-            return "part_is_object"
-        if set(o["parts"]) & (set(names) - {names[i]}):
-            return "part_names_object"
-    return None
-
-
 @pytest.mark.parametrize("config", [ScenesConfig(), ScenesConfig(min_objects=1, max_objects=MAX_OBJECTS)],
                          ids=["default", "1-10-objects"])
 def test_template_scenes_round_trip(config):
+    """Template scenes pass the strict checks unchanged (the catalog has no part named like an object)."""
     backend = TemplateBackend.from_config(config)
-    passed = 0
     for i in range(120):
         scene = backend.generate(i, np.random.default_rng(i))
-        slip = template_slip(scene)
-        if slip is None:
-            assert parse_reply(to_reply(scene)) == scene
-            passed += 1
-        else:
-            assert refusal(to_reply(scene)).reason == slip
-    assert passed >= 100
+        assert parse_reply(to_reply(scene)) == scene

@@ -112,8 +112,10 @@ def test_bad_backend_output_becomes_rejects_not_crashes(tmp_path):
 
 
 def test_split_balance_partition_gives_mostly_base_images_without_leaks(backend):
-    """A seeded run of 300 template scenes: the frequency rule recovers the fixed partition, at least 60%
-    of the images are base, and no image mixes in a second new-category object."""
+    """A seeded run of 2000 template scenes: the frequency rule recovers the fixed partition, at least 60%
+    of the images are base, and no image mixes in a second new-category object. (With about 170 LVIS
+    categories a run needs some 2000 scenes before every new category is seen and every base category is
+    clearly more frequent than any new one; 300 scenes leave new categories unseen.)"""
     from collections import Counter
 
     from pipeline.ids import rng_for, sample_id
@@ -126,15 +128,17 @@ def test_split_balance_partition_gives_mostly_base_images_without_leaks(backend)
     assert len(new) == len(cats) - int(np.floor(0.7 * len(cats) + 0.5))  # the split stage's rounding
     assert category_partition(catalog, 0.3, 0) == new != category_partition(catalog, 0.3, 1)
     seed = 11
-    scenes = [backend.generate(i, rng_for(seed, sample_id(seed, i), "scenes")) for i in range(300)]
+    n = 2000
+    scenes = [backend.generate(i, rng_for(seed, sample_id(seed, i), "scenes")) for i in range(n)]
     lvis = [[catalog.objects[o["key"]].lvis for o in s["objects"]] for s in scenes]
     assert all(sum(c in new for c in cs) <= 1 for cs in lvis)
     counts = Counter(c for cs in lvis for c in cs)
     sides = assign_sides(counts, 0.7)
-    assert {c for c, side in sides.items() if side == "new"} == new & set(counts)
+    assert set(counts) == set(cats)
+    assert {c for c, side in sides.items() if side == "new"} == new
     splits = Counter(sample_split(sides[c] for c in cs) for cs in lvis)
-    assert splits["base"] / 300 >= 0.6
-    assert abs(splits["base"] / 300 - 0.7) < 0.08  # base_scenes = 0.7, binomial sd 0.026
+    assert splits["base"] / n >= 0.6
+    assert abs(splits["base"] / n - 0.7) < 0.04  # base_scenes = 0.7, binomial sd 0.010
 
 
 def test_balance_off_draws_from_the_whole_catalog():
