@@ -37,6 +37,15 @@ def _threads() -> None:
         pass
 
 
+def _cross_check(configs: dict, source: str) -> None:
+    """Fail before any work when the stages' settings cannot work together (pipeline/checks.py)."""
+    from pipeline.checks import cross_checks
+
+    problems = cross_checks(configs, root=Path(__file__).resolve().parents[1])
+    if problems:
+        raise ConfigError(f"{source}: this configuration cannot work:\n" + "\n".join(f"  {p}" for p in problems))
+
+
 def _parser() -> argparse.ArgumentParser:
     from stages import ORDER
 
@@ -166,8 +175,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "check":
             from stages.grasp.train import TrainConfig
 
-            for name in ORDER:
-                make_stage(get_stage(name), params, source=args.params)
+            _cross_check({name: make_stage(get_stage(name), params, source=args.params).config for name in ORDER},
+                         args.params)
             _section(params, "train_grasp", TrainConfig, args.params)
             print(f"{args.params}: ok")
             return 0
@@ -194,6 +203,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.limit is not None and args.limit < 1:
             raise ConfigError(f"--limit must be >= 1, got {args.limit}")
         stage = make_stage(get_stage(args.stage), params, backend=args.backend, source=args.params)
+        configs = {name: (stage.config if name == args.stage else make_stage(get_stage(name), params, source=args.params).config)
+                   for name in ORDER}
+        _cross_check(configs, args.params)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -1,0 +1,144 @@
+"""Checks across stages, run before any work (``python -m pipeline check`` and every ``run``).
+
+Each section of the params is validated on its own when it is built (unknown keys, ranges). What only the
+combination decides is checked here, so a configuration that cannot work fails at start, naming its keys,
+instead of an hour into a run:
+
+- a render backend that draws no masks (text-to-image) with ``ground.backend: renderer``, which can only
+  hand on the procedural renderer's ground truth;
+- a model path of a selected backend that does not exist (paths only: a hub id is looked up by the
+  backend when it loads);
+- ``device: cuda`` asked for where torch sees no CUDA device;
+- the ``openai`` scenes backend without a model name or without its API key variable set.
+
+Only the backends a stage has selected are checked: a bad path under an unused backend's section is left
+alone.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, fields, is_dataclass
+from pathlib import Path
+from typing import Any
+
+# render backends whose images come without object masks (text-to-image)
+MASKLESS_RENDER = frozenset({"diffusers"})
+# ground backends that need the render stage's masks
+NEEDS_RENDER_MASKS = frozenset({"renderer"})
+# config fields that name a model file or folder
+PATH_FIELDS = frozenset({"model", "weights", "model_path", "detector", "segmenter", "part_model", "depth_model",
+                         "clip_model", "sam_model"})
+
+
+@dataclass(frozen=True)
+class Problem:
+    keys: tuple[str, ...]  # the params keys involved, e.g. ("render.backend", "ground.backend")
+    message: str
+
+    def __str__(self) -> str:
+        return f"{' + '.join(self.keys)}: {self.message}"
+
+
+def looks_like_path(value: str) -> bool:
+    """A local path rather than a hub id ("org/name"): absolute, relative with ./ or ../, ~, or existing."""
+    return value.startswith(("/", "./", "../", "~")) or value.count("/") > 1 or Path(value).suffix in (
+        ".safetensors", ".gguf", ".bin", ".pt", ".pth", ".onnx")
+
+
+def _selected_sections(stage: str, config: Any) -> Iterable[tuple[str, Any]]:
+    """(key prefix, dataclass) of the parts of a stage config in use: the top level, and the sub-sections
+    that belong to the selected backend (a field named like the backend, or like a part of its name:
+    ``owlv2-sam`` selects ``owlv2`` and ``sam``) or to no backend at all (e.g. ``render.depth``)."""
+    backend = getattr(config, "backend", None)
+    yield stage, config
+    if not is_dataclass(config):
+        return
+    names = {backend} | set((backend or "").replace("+", "-").split("-")) if backend else set()
+    backends = _backend_names(stage)
+    for f in fields(config):
+        value = getattr(config, f.name)
+        if not is_dataclass(value):
+            continue
+        if f.name in backends and f.name not in names:
+            continue  # another backend's settings
+        yield f"{stage}.{f.name}", value
+
+
+def _backend_names(stage: str) -> set[str]:
+    from stages import get_stage
+
+    reg = get_stage(stage).backends
+    if reg is None:
+        return set()
+    parts = set()
+    for name in reg.names():
+        parts |= {name, *name.replace("+", "-").split("-")}
+    return parts
+
+
+def _paths(prefix: str, config: Any) -> Iterable[tuple[str, str]]:
+    for f in fields(config):
+        value = getattr(config, f.name)
+        if f.name in PATH_FIELDS and isinstance(value, str) and value:
+            yield f"{prefix}.{f.name}", value
+
+
+def _devices(prefix: str, config: Any) -> Iterable[tuple[str, str]]:
+    for f in fields(config):
+        value = getattr(config, f.name)
+        if f.name == "device" and isinstance(value, str):
+            yield f"{prefix}.{f.name}", value
+
+
+def cross_checks(configs: Mapping[str, Any], environ: Mapping[str, str] = os.environ,
+                 cuda_available: Callable[[], bool] | None = None, root: Path | None = None) -> list[Problem]:
+    """Every problem of this combination of stage configs (by section name), in a stable order."""
+    problems: list[Problem] = []
+    render, ground = configs.get("render"), configs.get("ground")
+    if render is not None and ground is not None:
+        if render.backend in MASKLESS_RENDER and ground.backend in NEEDS_RENDER_MASKS:
+            problems.append(Problem(("render.backend", "ground.backend"),
+                                    f"render.backend {render.backend!r} draws no object masks, and ground.backend "
+                                    f"{ground.backend!r} can only hand on the renderer's; choose a segmenter ground "
+                                    "backend (python -m pipeline stages lists them)"))
+    scenes = configs.get("scenes")
+    if scenes is not None and scenes.backend == "openai":
+        if not scenes.openai.model:
+            problems.append(Problem(("scenes.openai.model",), "name the model the server serves"))
+        env = scenes.openai.api_key_env
+        if env and not environ.get(env):
+            problems.append(Problem(("scenes.openai.api_key_env",),
+                                    f"the environment variable {env} is not set (or api_key_env: null for a server "
+                                    "without keys)"))
+    wants_cuda = []
+    for stage, config in configs.items():
+        for prefix, section in _selected_sections(stage, config):
+            if not is_dataclass(section):
+                continue
+            for key, value in _paths(prefix, section):
+                if looks_like_path(value) and not _resolve(value, root).exists():
+                    problems.append(Problem((key,), f"{value} does not exist"))
+            wants_cuda += [key for key, value in _devices(prefix, section) if value.startswith("cuda")]
+    if wants_cuda:
+        available = cuda_available or _cuda_available
+        if not available():
+            problems.append(Problem(tuple(wants_cuda), "asks for CUDA, and torch sees no CUDA device here "
+                                                       "(use device: auto or cpu)"))
+    return problems
+
+
+def _resolve(value: str, root: Path | None) -> Path:
+    path = Path(value).expanduser()
+    if path.is_absolute() or path.exists() or root is None:
+        return path
+    return root / path  # paths relative to the repository (the shipped weights)
+
+
+def _cuda_available() -> bool:
+    try:
+        import torch
+    except ImportError:
+        return False
+    return bool(torch.cuda.is_available())

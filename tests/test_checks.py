@@ -1,0 +1,88 @@
+"""Cross-stage checks: a configuration that cannot work fails at start, naming its keys."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import yaml
+
+from pipeline.checks import cross_checks, looks_like_path
+from pipeline.config import load_params
+from pipeline.runner import make_stage
+from stages import ORDER, get_stage
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def configs(**changes):
+    params = load_params(ROOT / "params.yaml")
+    out = {name: make_stage(get_stage(name), params).config for name in ORDER}
+    for name, kw in changes.items():
+        out[name] = replace(out[name], **kw)
+    return out
+
+
+def keys(problems):
+    return [p.keys for p in problems]
+
+
+def test_the_default_configuration_passes():
+    assert cross_checks(configs(), cuda_available=lambda: False, root=ROOT) == []
+
+
+def test_text_to_image_with_the_renderer_ground_backend_fails_naming_both_keys():
+    problems = cross_checks(configs(render={"backend": "diffusers"}), cuda_available=lambda: False, root=ROOT)
+    assert keys(problems) == [("render.backend", "ground.backend")]
+    assert "draws no object masks" in str(problems[0])
+
+
+def test_a_missing_model_path_of_the_selected_backend_fails():
+    c = configs()
+    c["scenes"] = replace(c["scenes"], backend="transformers",
+                          transformers=replace(c["scenes"].transformers, model="/nonexistent/gemma"))
+    c["grasp"] = replace(c["grasp"], net=replace(c["grasp"].net, weights="models/graspnet/missing.safetensors"))
+    problems = cross_checks(c, cuda_available=lambda: False, root=ROOT)
+    assert keys(problems) == [("scenes.transformers.model",), ("grasp.net.weights",)]
+
+
+def test_an_unused_backends_settings_are_not_checked():
+    c = configs()
+    c["scenes"] = replace(c["scenes"], transformers=replace(c["scenes"].transformers, model="/nonexistent/gemma"))
+    assert cross_checks(c, cuda_available=lambda: False, root=ROOT) == []
+
+
+def test_cuda_asked_for_and_absent():
+    c = configs()
+    c["scenes"] = replace(c["scenes"], backend="transformers",
+                          transformers=replace(c["scenes"].transformers, device="cuda:0", model=str(ROOT)))
+    problems = cross_checks(c, cuda_available=lambda: False, root=ROOT)
+    assert keys(problems) == [("scenes.transformers.device",)]
+    assert cross_checks(c, cuda_available=lambda: True, root=ROOT) == []
+
+
+def test_openai_without_model_or_key():
+    c = configs()
+    c["scenes"] = replace(c["scenes"], backend="openai")
+    problems = cross_checks(c, environ={}, cuda_available=lambda: False, root=ROOT)
+    assert keys(problems) == [("scenes.openai.model",), ("scenes.openai.api_key_env",)]
+    c["scenes"] = replace(c["scenes"], openai=replace(c["scenes"].openai, model="m"))
+    assert cross_checks(c, environ={"OPENAI_API_KEY": "k"}, cuda_available=lambda: False, root=ROOT) == []
+
+
+def test_paths_and_hub_ids():
+    assert looks_like_path("/abs/model") and looks_like_path("./m") and looks_like_path("models/a/b.safetensors")
+    assert not looks_like_path("stabilityai/sd-turbo") and not looks_like_path("gpt-4o-mini")
+
+
+def test_run_fails_before_any_work(tmp_path):
+    params = yaml.safe_load((ROOT / "params.yaml").read_text())
+    params["grasp"]["net"]["weights"] = str(tmp_path / "nothing.safetensors")
+    path = tmp_path / "params.yaml"
+    path.write_text(yaml.safe_dump(params))
+    r = subprocess.run([sys.executable, "-m", "pipeline", "--params", str(path), "run", "scenes", "--data",
+                        str(tmp_path / "data"), "--no-progress"], cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 2 and "grasp.net.weights" in r.stderr and "does not exist" in r.stderr
+    assert not (tmp_path / "data").exists()  # nothing was written
