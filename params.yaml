@@ -44,17 +44,19 @@ scenes:
     top_p: 0.95
     constrained: true   # xgrammar: decoding follows schemas/scene_reply.schema.json
 
-dedup:
-  threshold: 0.85       # drop a scene whose BERTScore F1 against an earlier kept one is above this
+dedup:                  # keep-first: stages/dedup.py states the rule and its cost
+  threshold: 0.85       # drop a scene whose BERTScore F1 against an earlier KEPT one is above this
   model: null           # local encoder path; null = packaged all-MiniLM-L6-v2
   num_layers: 6
   idf: false
   baseline_path: null   # bert_score baseline file: rescale scores when given
-  candidates: 64        # exact BERTScore on the 64 nearest earlier kept scenes (0 = all)
-  batch_size: 64
+  candidates: 16        # exact BERTScore on the 16 earlier kept scenes nearest by sentence embedding
+                        # (0 = all of them: O(N^2)); bench/bench_dedup.py measures recall per k
+  batch_size: 64        # sentences of one token length per encoder pass
+  workers: 1            # encoder processes (1 = in the stage's own); the outputs do not depend on it
 
 render:
-  backend: procedural
+  backend: procedural   # procedural | diffusers (text-to-image: no masks, ground needs a segmenter backend)
   width: 416            # the anchor dataset's resolution
   height: 416
   png_level: 3
@@ -71,6 +73,30 @@ render:
     min_thickness_mm: 2.0
     max_thickness_mm: 60.0
     handle_lift_mm: 8.0   # handle-like parts (handle, grip, strap, loop, knob, ...) sit this much higher
+  diffusers:              # backend diffusers (stages/render/diffusion.py)
+    model: null           # local pipeline folder (model_index.json) or hub id: stabilityai/stable-diffusion-2-1 (anchor), stabilityai/sd-turbo, stabilityai/sdxl-turbo
+    revision: null        # hub branch/tag/commit (hub ids only); the commit that loaded is recorded per sample
+    variant: null         # weight variant, e.g. fp16
+    device: auto          # cuda when present, else cpu
+    dtype: auto           # float16 on cuda, float32 on cpu
+    batch_size: 4         # prompts per call, padded to this size: an id's image is the same in any batch (but depends on batch_size)
+    steps: 25             # turbo models: 1-4
+    guidance_scale: 7.5   # turbo models: 0.0
+    negative_prompt: null
+    scheduler: null       # a diffusers scheduler class (EulerDiscreteScheduler, ...) built from the model's config; null = the model's own
+    native_width: null    # generation size; null = model default (SD 2.1 768, SD-Turbo 512, SDXL 1024; sdxl-turbo is trained at 512)
+    native_height: null
+  depth_model:            # depth estimated from the image by a transformers model (stages/render/depth_model.py)
+    model: null           # null = the backend's own depth (procedural geometry; none for diffusers); e.g. depth-anything/Depth-Anything-V2-Small-hf
+    revision: null
+    device: auto
+    dtype: auto           # float16 on cuda, float32 on cpu
+    batch_size: 8         # images per forward pass, padded to this size
+    output: disparity     # disparity (larger = nearer: Depth Anything, DPT/MiDaS) | depth (larger = farther)
+    low_percentile: 2.0   # per image: p2 -> 0, p98 -> 1, clipped
+    high_percentile: 98.0
+    near_mm: 600.0        # mm = near_mm + (1 - nearness) * (far_mm - near_mm); 0 = no depth
+    far_mm: 700.0         # the procedural camera's support surface
 
 ground:
   backend: renderer     # the procedural renderer's ground truth, as segmenter records

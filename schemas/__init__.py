@@ -79,6 +79,7 @@ RENDER = pa.schema(
         ("objects", pa.list_(RENDER_OBJECT)),
         ("backend", STR),
         ("model", STR),
+        ("params", STR),  # nullable: compact JSON of per-sample provenance (schemas/README.md, render)
     ]
 )
 
@@ -157,6 +158,7 @@ PROVENANCE = pa.struct(
         ("scenes_prompt", STR),
         ("render_backend", STR),
         ("render_model", STR),
+        ("render_params", STR),  # the render record's ``params`` (JSON or null)
         ("ground_backend", STR),
         ("ground_model", STR),
         ("grasp_backend", STR),

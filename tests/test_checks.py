@@ -34,7 +34,10 @@ def test_the_default_configuration_passes():
 
 
 def test_text_to_image_with_the_renderer_ground_backend_fails_naming_both_keys():
-    problems = cross_checks(configs(render={"backend": "diffusers"}), cuda_available=lambda: False, root=ROOT)
+    c = configs()
+    c["render"] = replace(c["render"], backend="diffusers",
+                          diffusers=replace(c["render"].diffusers, model="stabilityai/sd-turbo"))
+    problems = cross_checks(c, cuda_available=lambda: False, root=ROOT)
     assert keys(problems) == [("render.backend", "ground.backend")]
     assert "draws no object masks" in str(problems[0])
 

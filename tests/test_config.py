@@ -116,6 +116,6 @@ def test_cli_fails_at_start_naming_the_key(tmp_path):
     r = _cli(tmp_path, "render:\n  width: 8\n", "check")
     assert r.returncode == 2 and "render.width: must be in [32, 4096], got 8" in r.stderr
     r = _cli(tmp_path, "render:\n  backend: nope\n", "check")
-    assert r.returncode == 2 and "render.backend: render: unknown backend 'nope' (available: procedural)" in r.stderr
+    assert r.returncode == 2 and "render.backend: render: unknown backend 'nope' (available: diffusers, procedural)" in r.stderr
     r = _cli(tmp_path, "seed: 1\n", "run", "ground", "--data", str(tmp_path / "data"))
     assert r.returncode == 1 and "run the 'render' stage first" in r.stderr

@@ -4,7 +4,7 @@ from stages.shard import ShardConfig, build_sample
 def test_instructions_follow_their_objects_and_parts():
     rle = {"size": [4, 4], "counts": "04"}
     scene = {
-        "id": "s", "index": 0, "description": "d", "surface": "a table", "backend": "template", "model": None,
+        "id": "s", "index": 0, "description": "d", "surface": "a table", "backend": "template", "model": None, "prompt": None,
         "nearest_id": None, "nearest_score": None,
         "objects": [
             {"name": "knife", "phrase": "steel knife", "attributes": [], "material": "steel", "color": None,

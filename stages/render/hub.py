@@ -1,0 +1,89 @@
+"""Where a render model's weights come from, what version they are, and where they run.
+
+Shared by the ``diffusers`` render backend (:mod:`stages.render.diffusion`) and the depth estimator
+(:mod:`stages.render.depth_model`). Rules:
+
+- **Source.** A params value naming an existing folder is a local model folder; a value that looks like a
+  path (:func:`pipeline.checks.looks_like_path`) but is no folder is an error; anything else is a hub model
+  id, fetched by the backend's own ``from_pretrained`` / download call (with ``HF_HUB_OFFLINE=1``: from the
+  local hub cache only).
+- **Revision.** A folder inside the hub cache (``.../snapshots/<40-hex commit>``) is that commit. Any other
+  folder is ``sha256:<64 hex>`` over its weight and config files (:data:`WEIGHT_SUFFIXES`, hidden folders
+  skipped): one line ``<relative posix path>\\t<size in bytes>\\t<sha256 of the content>\\n`` per file, in
+  sorted path order, hashed together. So renaming, resizing or editing any of those files changes it, and
+  loading the same folder twice gives the same value.
+- **Placement.** ``device: auto`` is ``cuda`` when torch sees a CUDA device, else ``cpu``; ``cuda`` asked for
+  without one is an error naming the key. ``dtype: auto`` is float16 on CUDA and float32 on the CPU.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from pathlib import Path
+
+from pipeline.checks import looks_like_path
+
+__all__ = ["WEIGHT_SUFFIXES", "DEVICES", "DTYPES", "valid_device", "local_folder", "folder_revision", "content_hash",
+           "placement"]
+
+WEIGHT_SUFFIXES = frozenset({".json", ".safetensors", ".bin", ".txt", ".model", ".pt", ".pth", ".ckpt"})
+DTYPES = ("auto", "float32", "float16", "bfloat16")
+DEVICES = "auto, cpu, cuda or cuda:N"
+_COMMIT = re.compile(r"^[0-9a-f]{40}$")
+
+
+def valid_device(device: str) -> bool:
+    """Whether ``device`` is ``auto``, ``cpu``, ``cuda`` or ``cuda:N``."""
+    return device in ("auto", "cpu", "cuda") or re.fullmatch(r"cuda:\d+", device) is not None
+
+
+def local_folder(model: str, key: str) -> Path | None:
+    """The local model folder ``model`` names (``~`` expanded), or None when it is a hub model id.
+
+    Raises ValueError naming ``key`` when ``model`` looks like a path but is not an existing folder."""
+    path = Path(model).expanduser()
+    if path.is_dir():
+        return path
+    if looks_like_path(model) or path.exists():
+        raise ValueError(f"{key}: {model} is not a folder (give a local model folder or a hub model id)")
+    return None
+
+
+def content_hash(folder: Path) -> str:
+    """``sha256:<hex>`` over the weight and config files below ``folder`` (see the module doc)."""
+    folder = Path(folder)
+    files = sorted(p for p in folder.rglob("*") if p.is_file() and p.suffix in WEIGHT_SUFFIXES
+                   and not any(part.startswith(".") for part in p.relative_to(folder).parts))
+    if not files:
+        raise ValueError(f"{folder}: no weight or config files ({', '.join(sorted(WEIGHT_SUFFIXES))})")
+    top = hashlib.sha256()
+    for p in files:
+        h = hashlib.sha256()
+        with p.open("rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                h.update(block)
+        top.update(f"{p.relative_to(folder).as_posix()}\t{p.stat().st_size}\t{h.hexdigest()}\n".encode())
+    return f"sha256:{top.hexdigest()}"
+
+
+def folder_revision(folder: Path) -> str:
+    """The hub commit of a hub-cache snapshot folder, else :func:`content_hash` of the folder."""
+    folder = Path(folder).resolve()
+    if folder.parent.name == "snapshots" and _COMMIT.match(folder.name):
+        return folder.name
+    return content_hash(folder)
+
+
+def placement(device: str, dtype: str, key: str):
+    """``(device, torch dtype)`` for the params ``device`` / ``dtype`` of section ``key`` (module doc)."""
+    import torch
+
+    if device == "auto":
+        device = "cuda" if torch.cuda.is_available() else "cpu"
+    elif device.startswith("cuda") and not torch.cuda.is_available():
+        raise ValueError(f"{key}.device: {device!r} asked for, and torch sees no CUDA device here "
+                         "(use device: auto or cpu)")
+    if dtype == "auto":
+        dtype = "float16" if device.startswith("cuda") else "float32"
+    return device, getattr(torch, dtype)
