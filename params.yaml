@@ -99,9 +99,39 @@ render:
     far_mm: 700.0         # the procedural camera's support surface
 
 ground:
-  backend: renderer     # the procedural renderer's ground truth, as segmenter records
+  backend: renderer     # renderer (the procedural ground truth) | owlv2-sam | grounding-dino-sam
   min_object_area: 64
   min_part_area: 24
+  device: auto          # segmenter backends: auto (cuda when present) | cpu | cuda[:N]
+  dtype: auto           # segmenter backends: auto (bfloat16 on cuda, float32 on cpu) | float32 | bfloat16 | float16
+  query: phrase         # the detector is asked for each object's phrase ("steel spoon") or its name ("spoon")
+  rules:                # segmenter backends only (stages/ground/assign.py); the renderer's masks are exact
+    same_region_iou: 0.7  # two boxes with IoU above this are one region, for one object at most
+    max_mask_iou: 0.5     # two object masks overlapping above this: the lower score is region_claimed
+    max_border_share: 0.5 # mask_at_border above this share of the mask's boundary on the image's outermost rows/cols
+    min_part_inside: 0.5  # part_outside_object below this share of the part mask inside its object (before clipping)
+  owlv2:                # owlv2-sam's detector (stages/ground/detectors.py)
+    model: google/owlv2-base-patch16-ensemble  # a local folder or a hub id
+    box_threshold: 0.1  # an object takes a box scoring at least this for its phrase (else low_score)
+    min_score: 0.01     # below this a box is no detection of the phrase (all below: object_not_found)
+    top_k: 8            # candidate boxes kept per phrase, of distinct regions
+    batch_size: 8       # images per forward
+  grounding_dino:       # grounding-dino-sam's detector
+    model: IDEA-Research/grounding-dino-tiny
+    box_threshold: 0.35
+    min_score: 0.05
+    top_k: 8
+    batch_size: 8
+  sam:                  # object masks from the chosen box (stages/ground/sam.py)
+    model: facebook/sam-vit-base
+    batch_size: 4       # images per image-encoder forward
+    mask_threshold: 0.0 # on SAM's mask logits
+  clipseg:              # part masks (stages/ground/clipseg.py)
+    model: CIDAS/clipseg-rd64-refined
+    prompt: "the {part} of the {name}"  # fields {part}, {name}, {phrase} (the object's)
+    threshold: 0.4      # on the sigmoid map
+    part_mode: clipseg  # clipseg (map >= threshold, AND the object mask) | clipseg+sam (SAM point at the map's peak in the object)
+    batch_size: 16      # (image, prompt) pairs per forward
 
 grasp:
   backend: grconvnet    # the project's own net (models/graspnet/); antipodal = the geometric teacher

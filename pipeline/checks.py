@@ -55,7 +55,7 @@ def _selected_sections(stage: str, config: Any) -> Iterable[tuple[str, Any]]:
     yield stage, config
     if not is_dataclass(config):
         return
-    names = {backend} | set((backend or "").replace("+", "-").split("-")) if backend else set()
+    names = _name_parts(backend) if backend else set()
     backends = _backend_names(stage)
     for f in fields(config):
         value = getattr(config, f.name)
@@ -72,10 +72,18 @@ def _backend_names(stage: str) -> set[str]:
     reg = get_stage(stage).backends
     if reg is None:
         return set()
-    parts = set()
+    parts: set[str] = set()
     for name in reg.names():
-        parts |= {name, *name.replace("+", "-").split("-")}
+        parts |= _name_parts(name)
     return parts
+
+
+def _name_parts(backend: str) -> set[str]:
+    """The section names a backend name selects: itself, its dash-separated parts and their runs joined by
+    underscores (``grounding-dino-sam`` selects ``grounding_dino``, ``sam``, ``grounding_dino_sam``, ...)."""
+    words = backend.replace("+", "-").split("-")
+    runs = {"_".join(words[i:j]) for i in range(len(words)) for j in range(i + 1, len(words) + 1)}
+    return {backend} | runs
 
 
 def _paths(prefix: str, config: Any) -> Iterable[tuple[str, str]]:

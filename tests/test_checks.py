@@ -89,3 +89,13 @@ def test_run_fails_before_any_work(tmp_path):
                         str(tmp_path / "data"), "--no-progress"], cwd=ROOT, capture_output=True, text=True)
     assert r.returncode == 2 and "grasp.net.weights" in r.stderr and "does not exist" in r.stderr
     assert not (tmp_path / "data").exists()  # nothing was written
+
+
+def test_a_multi_model_backend_selects_its_sections_only():
+    c = configs()
+    g = c["ground"]
+    c["ground"] = replace(g, backend="owlv2-sam", owlv2=replace(g.owlv2, model="/nonexistent/owl"),
+                          grounding_dino=replace(g.grounding_dino, model="/nonexistent/dino"))
+    assert keys(cross_checks(c, cuda_available=lambda: False, root=ROOT)) == [("ground.owlv2.model",)]
+    c["ground"] = replace(c["ground"], backend="grounding-dino-sam")
+    assert keys(cross_checks(c, cuda_available=lambda: False, root=ROOT)) == [("ground.grounding_dino.model",)]

@@ -1,18 +1,34 @@
 """Stage 4, ground: object and part masks for every scene object.
 
-Backends (``ground.backend``): ``renderer`` turns the procedural renderer's ground truth into the same
-records a real segmenter produces (object mask + box + area + score, and the same per part), so
-segmenters (OWLv2/Grounding-DINO boxes + SAM masks, CLIPSeg parts) drop in behind :class:`GroundBackend`.
+Backends (``ground.backend``), all giving records of one schema (``schemas.GROUND``: object mask + box +
+area + score, and the same per part):
 
-Masks smaller than ``min_object_area`` / ``min_part_area`` pixels are rejected per item (the object or
-part is dropped with a reason); a scene with no usable object left is rejected.
+- ``renderer``: the procedural renderer's ground truth (exact masks, score 1);
+- ``owlv2-sam``, ``grounding-dino-sam``: open-vocabulary boxes per object phrase (OWLv2 or Grounding
+  DINO), object masks from SAM prompted with the box, part masks from CLIPSeg (optionally through SAM
+  point prompts): :mod:`stages.ground.segmenters`. Their models, device, dtype, thresholds and batch
+  sizes are in ``ground.owlv2`` / ``ground.grounding_dino`` / ``ground.sam`` / ``ground.clipseg``.
+
+Rejects, per item (the object or part is dropped with a reason) unless marked per sample:
+
+- ``object_not_found``, ``low_score``, ``region_claimed``: no box for the object (segmenters,
+  :func:`stages.ground.assign.assign_boxes`);
+- ``object_too_small`` / ``part_too_small``: a mask under ``min_object_area`` / ``min_part_area`` pixels
+  (an empty mask included);
+- ``part_not_found``: the segmenter found no pixel of the part; ``no_parts``: no part of the object is
+  usable;
+- segmenter backends only (``ground.rules``; the renderer's masks are exact): ``mask_at_border``, an
+  object mask whose boundary runs along the image border; ``part_outside_object``, a part mask mostly
+  outside its object's, before clipping; ``region_claimed``, two object masks overlapping above
+  ``max_mask_iou`` (the lower score goes);
+- per sample: ``corrupt_image``; ``nothing_grounded`` when no object is usable.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-from dataclasses import dataclass
-from typing import Protocol
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Literal, Protocol
 
 import numpy as np
 
@@ -22,6 +38,11 @@ from pipeline.images import ImageDecodeError, decode_image
 from pipeline.masks import bbox_xyxy, decode_mask, encode_mask
 from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
+from stages.ground import hf
+from stages.ground.assign import RulesParams, border_share, inside_share, mask_iou, resolve_mask_overlaps
+from stages.ground.clipseg import ClipSegParams
+from stages.ground.detectors import GroundingDinoParams, Owlv2Params
+from stages.ground.sam import SamParams
 
 BACKENDS = Registry("ground")
 
@@ -31,10 +52,20 @@ class GroundConfig:
     backend: str = "renderer"
     min_object_area: int = 64
     min_part_area: int = 24
+    device: str = "auto"  # segmenter backends: auto | cpu | cuda[:N]
+    dtype: str = "auto"  # segmenter backends: auto | float32 | bfloat16 | float16
+    query: Literal["phrase", "name"] = "phrase"  # what the detector is asked for, per object
+    rules: RulesParams = field(default_factory=RulesParams)  # segmenter backends only
+    owlv2: Owlv2Params = field(default_factory=Owlv2Params)
+    grounding_dino: GroundingDinoParams = field(default_factory=GroundingDinoParams)
+    sam: SamParams = field(default_factory=SamParams)
+    clipseg: ClipSegParams = field(default_factory=ClipSegParams)
 
     def __post_init__(self) -> None:
         require(self.min_object_area >= 1, "min_object_area", f"must be >= 1, got {self.min_object_area}")
         require(self.min_part_area >= 1, "min_part_area", f"must be >= 1, got {self.min_part_area}")
+        require(hf.valid_device(self.device), "device", f"must be {hf.DEVICES_HELP}, got {self.device!r}")
+        require(self.dtype in hf.DTYPES, "dtype", f"must be one of {', '.join(hf.DTYPES)}, got {self.dtype!r}")
 
 
 @dataclass
@@ -49,13 +80,17 @@ class Segment:
     part_scores: list[float]
 
 
+Found = tuple[list[Segment], list[tuple[int, str, str]]]
+
+
 class GroundBackend(Protocol):
     name: str
     model: str | None
+    rules: RulesParams | None  # the mask rules its segments are checked against; None: exact masks
 
-    def segment(self, scene: dict, rendered: dict, image: np.ndarray) -> tuple[list[Segment], list[tuple[int, str, str]]]:
-        """Segments for the scene's objects in ``image`` ((H, W, 3) uint8 RGB), and
-        (object_index, reason, detail) for objects not found."""
+    def segment(self, scenes: Sequence[dict], rendered: Sequence[dict], images: Sequence[np.ndarray]) -> list[Found]:
+        """For each sample of a batch (its scene, render row and (H, W, 3) uint8 RGB image): the segments
+        of the objects found, and (object_index, reason, detail) for the objects not found."""
 
 
 class RendererBackend:
@@ -63,9 +98,14 @@ class RendererBackend:
 
     name = "renderer"
     model = None
+    rules = None
 
-    def segment(self, scene: dict, rendered: dict, image: np.ndarray):
-        found, missing = [], []
+    def segment(self, scenes, rendered, images) -> list[Found]:
+        return [self._one(scene, r) for scene, r in zip(scenes, rendered)]
+
+    @staticmethod
+    def _one(scene: dict, rendered: dict) -> Found:
+        found = []
         drawn = {o["object_index"]: o for o in rendered["objects"]}
         for i, obj in enumerate(scene["objects"]):
             r = drawn.get(i)
@@ -73,7 +113,7 @@ class RendererBackend:
                 continue  # not drawn: the render stage already rejected this object with its reason
             parts = [decode_mask(p["mask"]) for p in r["parts"]]
             found.append(Segment(i, decode_mask(r["mask"]), 1.0, parts, [1.0] * len(parts)))
-        return found, missing
+        return found, []
 
 
 @BACKENDS.register("renderer")
@@ -81,35 +121,91 @@ def _renderer(config: GroundConfig):
     return RendererBackend()
 
 
-def ground_objects(scene: dict, segments: list[Segment], config: GroundConfig) -> tuple[list[dict], list[tuple[str, str, str]]]:
-    """Mask records for the usable segments, and (item, reason, detail) for everything dropped. Pure."""
-    records, dropped = [], []
-    for seg in segments:
-        obj = scene["objects"][seg.object_index]
-        item = f"obj{seg.object_index}"
+@BACKENDS.register("owlv2-sam")
+def _owlv2_sam(config: GroundConfig):
+    from stages.ground.segmenters import build
+
+    return build("owlv2-sam", config)
+
+
+@BACKENDS.register("grounding-dino-sam")
+def _grounding_dino_sam(config: GroundConfig):
+    from stages.ground.segmenters import build
+
+    return build("grounding-dino-sam", config)
+
+
+def ground_objects(scene: dict, segments: list[Segment], config: GroundConfig,
+                   rules: RulesParams | None = None) -> tuple[list[dict], list[tuple[str, str, str]]]:
+    """Mask records for the usable segments, and (item, reason, detail) for everything dropped. Pure.
+
+    Checks, in this order: per object, its area (``object_too_small``) and, with ``rules``, its border
+    share (``mask_at_border``); with ``rules``, among the objects left, masks overlapping above
+    ``max_mask_iou`` (``region_claimed`` for the lower score,
+    :func:`stages.ground.assign.resolve_mask_overlaps`); then per part of each object left:
+    ``part_not_found``, with ``rules`` its share inside the object before clipping
+    (``part_outside_object``), the clip to the object, its area (``part_too_small``); an object without a
+    usable part is ``no_parts``. Records and drops follow the order of ``segments``.
+    """
+    drops: list[list[tuple[str, str, str]]] = [[] for _ in segments]
+    alive = []
+    for k, seg in enumerate(segments):
+        name, item = scene["objects"][seg.object_index]["name"], f"obj{seg.object_index}"
         area = int(seg.mask.sum())
         if area < config.min_object_area:
-            dropped.append((item, "object_too_small", f"{obj['name']}: {area} px < {config.min_object_area}"))
+            drops[k].append((item, "object_too_small", f"{name}: {area} px < {config.min_object_area}"))
             continue
-        parts = []
-        for j, (pmask, pscore) in enumerate(zip(seg.parts, seg.part_scores)):
-            pname = obj["parts"][j]
-            if pmask is None:
-                dropped.append((f"{item}/part{j}", "part_not_found", f"{obj['name']} {pname}"))
-                continue
-            pmask = pmask & seg.mask  # a part lies within its object
-            parea = int(pmask.sum())
-            if parea < config.min_part_area:
-                dropped.append((f"{item}/part{j}", "part_too_small", f"{obj['name']} {pname}: {parea} px < {config.min_part_area}"))
-                continue
-            parts.append({"part_index": j, "name": pname, "mask": encode_mask(pmask), "bbox": bbox_xyxy(pmask),
-                          "area": parea, "score": float(pscore)})
-        if not parts:
-            dropped.append((item, "no_parts", f"{obj['name']}: no part mask is usable"))
+        if rules is not None and (share := border_share(seg.mask)) > rules.max_border_share:
+            drops[k].append((item, "mask_at_border", f"{name}: {share:.2f} of its boundary on the image border "
+                                                     f"> {rules.max_border_share}"))
             continue
-        records.append({"object_index": seg.object_index, "name": obj["name"], "mask": encode_mask(seg.mask),
-                        "bbox": bbox_xyxy(seg.mask), "area": area, "score": float(seg.score), "parts": parts})
-    return records, dropped
+        alive.append(k)
+    if rules is not None:
+        winners = resolve_mask_overlaps([segments[k].mask for k in alive], [segments[k].score for k in alive],
+                                        rules.max_mask_iou)
+        for k, w in zip(alive, winners):
+            if w is not None:
+                seg, other = segments[k], segments[alive[w]]
+                drops[k].append((f"obj{seg.object_index}", "region_claimed",
+                                 f"{scene['objects'][seg.object_index]['name']}: its mask overlaps "
+                                 f"obj{other.object_index}'s (IoU {mask_iou(seg.mask, other.mask):.2f} > "
+                                 f"{rules.max_mask_iou}), which scored higher"))
+        alive = [k for k, w in zip(alive, winners) if w is None]
+    records = []
+    for k in alive:
+        record = _record(scene, segments[k], config, rules, drops[k])
+        if record is not None:
+            records.append(record)
+    return records, [d for per_object in drops for d in per_object]
+
+
+def _record(scene: dict, seg: Segment, config: GroundConfig, rules: RulesParams | None,
+            dropped: list[tuple[str, str, str]]) -> dict | None:
+    """The record of one object that passed the object checks, its parts checked (drops appended)."""
+    obj = scene["objects"][seg.object_index]
+    item = f"obj{seg.object_index}"
+    parts = []
+    for j, (pmask, pscore) in enumerate(zip(seg.parts, seg.part_scores)):
+        pname = obj["parts"][j]
+        if pmask is None:
+            dropped.append((f"{item}/part{j}", "part_not_found", f"{obj['name']} {pname}"))
+            continue
+        if rules is not None and (share := inside_share(pmask, seg.mask)) < rules.min_part_inside:
+            dropped.append((f"{item}/part{j}", "part_outside_object",
+                            f"{obj['name']} {pname}: {share:.2f} of its mask inside the object < {rules.min_part_inside}"))
+            continue
+        pmask = pmask & seg.mask  # a part lies within its object
+        parea = int(pmask.sum())
+        if parea < config.min_part_area:
+            dropped.append((f"{item}/part{j}", "part_too_small", f"{obj['name']} {pname}: {parea} px < {config.min_part_area}"))
+            continue
+        parts.append({"part_index": j, "name": pname, "mask": encode_mask(pmask), "bbox": bbox_xyxy(pmask),
+                      "area": parea, "score": float(pscore)})
+    if not parts:
+        dropped.append((item, "no_parts", f"{obj['name']}: no part mask is usable"))
+        return None
+    return {"object_index": seg.object_index, "name": obj["name"], "mask": encode_mask(seg.mask),
+            "bbox": bbox_xyxy(seg.mask), "area": int(seg.mask.sum()), "score": float(seg.score), "parts": parts}
 
 
 class GroundStage(Stage):
@@ -125,27 +221,44 @@ class GroundStage(Stage):
         self.backend = BACKENDS.create(self.config.backend, self.config)
 
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
-        for row in rows:
-            scene = ctx.lookup("dedup", row["id"])
-            try:
-                image = decode_image(row["image"]["bytes"])
-            except ImageDecodeError as exc:
-                yield Reject(row["id"], "corrupt_image", f"{row['image']['path']}: {exc}")
-                continue
-            if image.shape[:2] != (row["height"], row["width"]):
-                yield Reject(row["id"], "corrupt_image",
-                             f"image is {image.shape[1]}x{image.shape[0]}, record says {row['width']}x{row['height']}")
-                continue
-            segments, missing = self.backend.segment(scene, row, image)
-            for i, reason, detail in missing:
-                yield Reject(row["id"], reason, detail, item=f"obj{i}")
-            records, dropped = ground_objects(scene, segments, self.config)
-            for item, reason, detail in dropped:
-                yield Reject(row["id"], reason, detail, item=item)
-            if not records:
-                yield Reject(row["id"], "nothing_grounded", "no object has a usable mask")
-                continue
-            yield {"id": row["id"], "objects": records, "backend": self.backend.name, "model": self.backend.model}
+        """Decode the chunk's images, segment the usable ones in one backend call (the backend batches
+        its models), then ground each sample; rejects keep the order of the rows."""
+        scenes = [ctx.lookup("dedup", row["id"]) for row in rows]
+        decoded = [self._decode(row) for row in rows]
+        # Image review (stages/ground/review.py) goes here: a sample it rejects never reaches the models.
+        todo = [k for k, d in enumerate(decoded) if not isinstance(d, Reject)]
+        found = self.backend.segment([scenes[k] for k in todo], [rows[k] for k in todo], [decoded[k] for k in todo])
+        by_row = dict(zip(todo, found))
+        for k, row in enumerate(rows):
+            if k in by_row:
+                yield from self._ground(row["id"], scenes[k], *by_row[k])
+            else:
+                yield decoded[k]
+
+    @staticmethod
+    def _decode(row: dict) -> np.ndarray | Reject:
+        """The row's image ((H, W, 3) uint8 RGB), or a ``corrupt_image`` reject."""
+        try:
+            image = decode_image(row["image"]["bytes"])
+        except ImageDecodeError as exc:
+            return Reject(row["id"], "corrupt_image", f"{row['image']['path']}: {exc}")
+        if image.shape[:2] != (row["height"], row["width"]):
+            return Reject(row["id"], "corrupt_image",
+                          f"image is {image.shape[1]}x{image.shape[0]}, record says {row['width']}x{row['height']}")
+        return image
+
+    def _ground(self, sample_id: str, scene: dict, segments: list[Segment],
+                missing: list[tuple[int, str, str]]) -> Iterable[dict | Reject]:
+        for i, reason, detail in missing:
+            yield Reject(sample_id, reason, detail, item=f"obj{i}")
+        records, dropped = ground_objects(scene, segments, self.config, self.backend.rules)
+        for item, reason, detail in dropped:
+            yield Reject(sample_id, reason, detail, item=item)
+        # Description review (stages/ground/review.py) goes here: rules on the records against the scene.
+        if not records:
+            yield Reject(sample_id, "nothing_grounded", "no object has a usable mask")
+            return
+        yield {"id": sample_id, "objects": records, "backend": self.backend.name, "model": self.backend.model}
 
 
 STAGE = GroundStage

@@ -1,0 +1,304 @@
+"""The segmenter ground backends (owlv2-sam, grounding-dino-sam; parts by CLIPSeg, optionally through SAM)
+on tiny models: small configs with random weights and hand-made tokenizers, saved to a temp folder and
+loaded back through the backends' own ``from_pretrained`` path. Random weights give random boxes and
+masks, so these tests check the plumbing and the rules (every sample and object accounted for, the GROUND
+schema, masks within the image, same bytes on a rerun), not accuracy."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pyarrow as pa
+import pytest
+import torch
+
+import schemas
+from pipeline.config import RunParams
+from pipeline.images import decode_image
+from pipeline.masks import decode_mask
+from pipeline.runner import run_stage
+from pipeline.store import ChunkStore
+from stages.ground import GroundConfig, GroundStage
+from stages.ground.assign import Miss, RulesParams, assign_boxes
+from stages.ground.clipseg import ClipSegParams, ClipSegParts
+from stages.ground.detectors import GroundingDinoDetector, GroundingDinoParams, Owlv2Detector, Owlv2Params
+from stages.ground.sam import SamParams, SamSegmenter
+from stages.ground.segmenters import build
+from stages.render import RenderConfig, RenderStage
+from stages.render.depth import DepthParams
+
+RUN = RunParams(seed=3, chunk_size=8)
+SIZE = 128
+OBJECT_REASONS = {"object_not_found", "low_score", "region_claimed", "object_too_small", "mask_at_border", "no_parts"}
+PART_REASONS = {"part_not_found", "part_outside_object", "part_too_small"}
+LOOSE = RulesParams(same_region_iou=0.7, max_mask_iou=1.0, max_border_share=1.0, min_part_inside=0.0)
+
+
+def _clip_tokenizer(folder, max_length):
+    """A byte-level CLIP tokenizer on printable ASCII, no merges; bos/eos last in the vocabulary (OWL
+    takes the highest id in a query as its end token)."""
+    from transformers import CLIPTokenizer
+
+    chars = [chr(c) for c in range(33, 127)]  # bytes that the byte-level table maps to themselves
+    tokens = chars + [c + "</w>" for c in chars] + ["<|startoftext|>", "<|endoftext|>"]
+    (folder / "vocab.json").write_text(json.dumps({t: i for i, t in enumerate(tokens)}))
+    (folder / "merges.txt").write_text("#version: 0.2\n")
+    return CLIPTokenizer(str(folder / "vocab.json"), str(folder / "merges.txt"), model_max_length=max_length), len(tokens)
+
+
+def _text(n, width, positions):
+    return {"vocab_size": n, "hidden_size": width, "intermediate_size": 2 * width, "num_hidden_layers": 1,
+            "num_attention_heads": 2, "max_position_embeddings": positions, "bos_token_id": n - 2, "eos_token_id": n - 1}
+
+
+def _vision(image_size, patch_size, layers=1):
+    return {"hidden_size": 32, "intermediate_size": 64, "num_hidden_layers": layers, "num_attention_heads": 2,
+            "image_size": image_size, "patch_size": patch_size}
+
+
+@pytest.fixture(scope="module")
+def models(tmp_path_factory):
+    """Folders of tiny OWLv2, Grounding DINO, SAM and CLIPSeg models (random weights, seed 0)."""
+    from transformers import (BertTokenizer, CLIPSegConfig, CLIPSegForImageSegmentation, CLIPSegProcessor,
+                              GroundingDinoConfig, GroundingDinoForObjectDetection, GroundingDinoProcessor,
+                              Owlv2Config, Owlv2ForObjectDetection, Owlv2Processor, SamConfig, SamModel, SamProcessor)
+    from transformers.models.grounding_dino.image_processing_pil_grounding_dino import GroundingDinoImageProcessorPil
+    from transformers.models.owlv2.image_processing_pil_owlv2 import Owlv2ImageProcessorPil
+    from transformers.models.sam.image_processing_pil_sam import SamImageProcessorPil
+    from transformers.models.vit.image_processing_pil_vit import ViTImageProcessorPil
+
+    root = tmp_path_factory.mktemp("tiny-ground-models")
+    out = {k: root / k for k in ("owlv2", "grounding_dino", "sam", "clipseg")}
+    for f in out.values():
+        f.mkdir()
+    torch.manual_seed(0)
+
+    tok, n = _clip_tokenizer(out["owlv2"], 16)
+    # OWLv2's class head maps vision features to the text width: text hidden size = projection_dim
+    owl = Owlv2ForObjectDetection(Owlv2Config(text_config=_text(n, 32, 16), vision_config=_vision(64, 16),
+                                              projection_dim=32))
+    with torch.no_grad():  # logits = cosine in [-1, 1] (random shift/scale layers saturate the sigmoid)
+        for layer in (owl.class_head.logit_shift, owl.class_head.logit_scale):
+            layer.weight.zero_()
+    owl.save_pretrained(out["owlv2"])
+    Owlv2Processor(image_processor=Owlv2ImageProcessorPil(size={"height": 64, "width": 64}),
+                   tokenizer=tok).save_pretrained(out["owlv2"])
+
+    words = ["[PAD]", "[UNK]", "[CLS]", "[SEP]", "[MASK]", "."] + [chr(c) for c in range(97, 123)] + \
+        ["##" + chr(c) for c in range(97, 123)]  # any lowercase word, letter by letter
+    (out["grounding_dino"] / "vocab.txt").write_text("\n".join(words) + "\n")
+    # d_model is a multiple of 32 (GroupNorm groups); two decoder layers (the box heads are tied layer to layer)
+    gd = GroundingDinoConfig(
+        backbone_config={"model_type": "swin", "embed_dim": 8, "depths": [1, 1, 1, 1], "num_heads": [1, 1, 1, 1],
+                         "window_size": 4, "image_size": 128, "out_indices": [2, 3, 4]},
+        text_config={"model_type": "bert", "vocab_size": len(words), "hidden_size": 32, "num_hidden_layers": 1,
+                     "num_attention_heads": 2, "intermediate_size": 32, "max_position_embeddings": 64},
+        num_queries=20, encoder_layers=1, decoder_layers=2, d_model=32, encoder_ffn_dim=32, decoder_ffn_dim=32,
+        encoder_attention_heads=2, decoder_attention_heads=2, encoder_n_points=2, decoder_n_points=2, max_text_len=48)
+    GroundingDinoForObjectDetection(gd).save_pretrained(out["grounding_dino"])
+    GroundingDinoProcessor(image_processor=GroundingDinoImageProcessorPil(size={"shortest_edge": 128, "longest_edge": 128}),
+                           tokenizer=BertTokenizer(str(out["grounding_dino"] / "vocab.txt"))).save_pretrained(out["grounding_dino"])
+
+    sam = SamConfig(vision_config={"hidden_size": 16, "output_channels": 16, "num_hidden_layers": 2,
+                                   "num_attention_heads": 2, "image_size": 64, "patch_size": 8, "window_size": 4,
+                                   "global_attn_indexes": [1], "num_pos_feats": 8, "mlp_dim": 32},
+                    prompt_encoder_config={"hidden_size": 16, "image_size": 64, "patch_size": 8, "mask_input_channels": 4},
+                    mask_decoder_config={"hidden_size": 16, "mlp_dim": 32, "num_attention_heads": 2,
+                                         "iou_head_hidden_dim": 16})
+    SamModel(sam).save_pretrained(out["sam"])
+    SamProcessor(image_processor=SamImageProcessorPil(size={"longest_edge": 64},
+                                                      pad_size={"height": 64, "width": 64})).save_pretrained(out["sam"])
+
+    tok, n = _clip_tokenizer(out["clipseg"], 32)
+    CLIPSegForImageSegmentation(CLIPSegConfig(text_config=_text(n, 32, 32), vision_config=_vision(32, 8, layers=3),
+                                              projection_dim=16, extract_layers=[1, 2], reduce_dim=16,
+                                              decoder_num_attention_heads=2, decoder_intermediate_size=32)
+                                ).save_pretrained(out["clipseg"])
+    CLIPSegProcessor(image_processor=ViTImageProcessorPil(size={"height": 32, "width": 32}),
+                     tokenizer=tok).save_pretrained(out["clipseg"])
+    return {k: str(v) for k, v in out.items()}
+
+
+def _obj(key, parts):
+    return {"key": key, "name": key, "phrase": f"steel {key}", "attributes": [], "material": None, "color": None,
+            "parts": list(parts)}
+
+
+@pytest.fixture(scope="module")
+def data(tmp_path_factory):
+    """A data dir with dedup + render chunks of three procedural scenes (128 px, no depth)."""
+    from pipeline.catalog import load_catalog
+
+    catalog = load_catalog().objects
+    keys = [["knife", "mug"], ["spoon", "fork", "hammer"], ["cup"]]
+    rows = [{"id": f"s{i}", "index": i, "description": "d", "surface": "a wooden table",
+             "objects": [_obj(k, catalog[k].part_names) for k in ks], "instructions": [], "backend": "hand",
+             "model": None, "nearest_id": None, "nearest_score": None} for i, ks in enumerate(keys)]
+    root = tmp_path_factory.mktemp("ground-data")
+    ChunkStore(root / "dedup").write(0, pa.Table.from_pylist(rows, schema=schemas.DEDUP), schemas.REJECTS.empty_table(),
+                                     {"fingerprint": "hand-dedup", "n_in": 3, "n_out": 3, "n_rejected": 0})
+    render = RenderConfig(width=SIZE, height=SIZE, depth=DepthParams(enabled=False))
+    assert run_stage(RenderStage(render, RUN), root, progress=False).n_out == 3
+    return root
+
+
+def _config(models, backend, **kw):
+    rules = kw.pop("rules", LOOSE)
+    threshold = kw.pop("box_threshold", 0.0)
+    return GroundConfig(
+        backend=backend, device="cpu", min_object_area=1, min_part_area=1, rules=rules,
+        owlv2=Owlv2Params(model=models["owlv2"], box_threshold=threshold, min_score=0.0, batch_size=2),
+        grounding_dino=GroundingDinoParams(model=models["grounding_dino"], box_threshold=threshold, min_score=0.0,
+                                           batch_size=2),
+        sam=SamParams(model=models["sam"], batch_size=2),
+        clipseg=ClipSegParams(model=models["clipseg"], threshold=kw.pop("part_threshold", 0.05), batch_size=3, **kw))
+
+
+def _run(data, config, out):
+    summary = run_stage(GroundStage(config, RUN), data, out_dir=out, progress=False)
+    store = ChunkStore(out)
+    return summary, store.read(0), store.read_rejects(0).to_pylist()
+
+
+def _check_accounting(data, table, rejects, every_scene_object=False):
+    """Every sample is an output or a sample reject; every object looked for (those the renderer drew, or
+    with ``every_scene_object`` all of the scene's) is a record or an item reject."""
+    render = {r["id"]: r for r in ChunkStore(data / "render").read(0).to_pylist()}
+    scenes = {s["id"]: s for s in ChunkStore(data / "dedup").read(0).to_pylist()}
+    out = {r["id"]: r for r in table.to_pylist()}
+    sample_rejects = {r["id"] for r in rejects if r["item"] is None}
+    assert sorted(out.keys() | sample_rejects) == sorted(render) and not out.keys() & sample_rejects
+    for sid, r in render.items():
+        looked_for = set(range(len(scenes[sid]["objects"]))) if every_scene_object else \
+            {o["object_index"] for o in r["objects"]}
+        grounded = {o["object_index"] for o in out.get(sid, {"objects": []})["objects"]}
+        dropped = {int(x["item"][3:]) for x in rejects if x["id"] == sid and x["item"] and "/" not in x["item"]}
+        assert grounded | dropped == looked_for and not grounded & dropped
+    for x in rejects:
+        if x["item"] is None:
+            assert x["reason"] == "nothing_grounded"
+        else:
+            assert x["reason"] in (PART_REASONS if "/" in x["item"] else OBJECT_REASONS), x
+
+
+def _check_records(table):
+    assert table.schema.equals(schemas.GROUND)
+    for row in table.to_pylist():
+        assert row["backend"] in ("owlv2-sam", "grounding-dino-sam")
+        for o in row["objects"]:
+            mask = decode_mask(o["mask"])
+            assert mask.shape == (SIZE, SIZE) and o["area"] == mask.sum() > 0
+            x0, y0, x1, y1 = o["bbox"]
+            assert 0 <= x0 < x1 <= SIZE and 0 <= y0 < y1 <= SIZE
+            assert 0.0 <= o["score"] <= 1.0
+            for p in o["parts"]:
+                pmask = decode_mask(p["mask"])
+                assert pmask.shape == (SIZE, SIZE) and p["area"] == pmask.sum() > 0
+                assert not (pmask & ~mask).any()  # clipped to the object
+                assert 0.0 <= p["score"] <= 1.0
+
+
+def _bytes(out):
+    return {p.name: p.read_bytes() for p in sorted(out.glob("chunk-*.parquet"))}
+
+
+@pytest.mark.parametrize("backend", ["owlv2-sam", "grounding-dino-sam"])
+def test_forced_detection_gives_schema_records_the_same_bytes_twice(models, data, tmp_path, backend):
+    config = _config(models, backend)
+    summary, table, rejects = _run(data, config, tmp_path / "a")
+    assert summary.n_in == 3 and summary.n_out + summary.n_rejected == 3
+    assert summary.n_out >= 1  # box_threshold 0, loose rules: objects get boxes and masks
+    _check_accounting(data, table, rejects)
+    _check_records(table)
+    row = table.to_pylist()[0]
+    detector = "owlv2" if backend == "owlv2-sam" else "grounding_dino"
+    assert row["model"] == f"{detector} + sam + clipseg"  # local folders by name
+    _run(data, config, tmp_path / "b")
+    assert _bytes(tmp_path / "a") == _bytes(tmp_path / "b")
+
+
+@pytest.mark.parametrize("backend", ["owlv2-sam", "grounding-dino-sam"])
+def test_detection_rejects_are_the_assignment_of_the_bare_detections(models, data, tmp_path, backend):
+    """With a box threshold at the median of the objects' best scores, some objects are low_score: the
+    stage's detection rejects are exactly what assign_boxes makes of the detector's own output."""
+    config = _config(models, backend)
+    backend_obj = build(backend, config)
+    render = ChunkStore(data / "render").read(0).to_pylist()
+    scenes = {s["id"]: s for s in ChunkStore(data / "dedup").read(0).to_pylist()}
+    targets = [backend_obj.targets(scenes[r["id"]], r) for r in render]
+    queries = [[backend_obj.query(scenes[r["id"]]["objects"][i]) for i in t] for r, t in zip(render, targets)]
+    dets = backend_obj.detector.detect([decode_image(r["image"]["bytes"]) for r in render], queries)
+    threshold = float(np.median([np.nanmax(d.scores[q]) for d in dets for q in range(len(d.scores))]))
+    expected = {}
+    for r, t, d in zip(render, targets, dets):
+        for i, a in zip(t, assign_boxes(d.boxes, d.scores, threshold, config.rules.same_region_iou)):
+            if isinstance(a, Miss):
+                expected[(r["id"], f"obj{i}")] = a.reason
+    assert "low_score" in expected.values()
+    summary, table, rejects = _run(data, _config(models, backend, box_threshold=threshold), tmp_path / "g")
+    _check_accounting(data, table, rejects)
+    got = {(x["id"], x["item"]): x["reason"] for x in rejects
+           if x["reason"] in ("object_not_found", "low_score", "region_claimed")}
+    assert got == expected
+
+
+def test_parts_through_sam_points(models, data, tmp_path):
+    config = _config(models, "owlv2-sam", part_mode="clipseg+sam")
+    summary, table, rejects = _run(data, config, tmp_path / "g")
+    assert summary.n_out + summary.n_rejected == 3
+    _check_accounting(data, table, rejects)
+    _check_records(table)
+
+
+def test_default_rules_and_a_high_part_threshold_give_reasons_not_crashes(models, data, tmp_path):
+    config = _config(models, "grounding-dino-sam", rules=RulesParams(), part_threshold=0.99)
+    summary, table, rejects = _run(data, config, tmp_path / "g")
+    assert summary.n_out + summary.n_rejected == 3
+    _check_accounting(data, table, rejects)
+    _check_records(table)
+    assert sum(summary.item_reasons.values()) > 0
+
+
+def test_maskless_renders_look_for_every_scene_object(models, data, tmp_path):
+    """A text-to-image render row has no objects: the segmenter looks for every object of the scene."""
+    (tmp_path / "d").mkdir()
+    rows = ChunkStore(data / "render").read(0).to_pylist()
+    for r in rows:
+        r["objects"] = []
+    ChunkStore(tmp_path / "d" / "render").write(0, pa.Table.from_pylist(rows, schema=schemas.RENDER),
+                                                schemas.REJECTS.empty_table(),
+                                                {"fingerprint": "hand-render", "n_in": 3, "n_out": 3, "n_rejected": 0})
+    (tmp_path / "d" / "dedup").symlink_to(data / "dedup", target_is_directory=True)
+    _, table, rejects = _run(tmp_path / "d", _config(models, "owlv2-sam"), tmp_path / "g")
+    _check_accounting(data, table, rejects, every_scene_object=True)
+    _check_records(table)
+
+
+def test_the_model_calls_are_methods_and_batch_independent(models, data):
+    """The bare calls a benchmark times: detect(images, queries), embed + masks_from_boxes / _points,
+    part_maps(images, texts); a detector batch of 1 and of 3 agree."""
+    images = [decode_image(r["image"]["bytes"]) for r in ChunkStore(data / "render").read(0).to_pylist()]
+    queries = [["steel knife", "steel mug"], ["steel spoon"], ["steel cup", "steel fork", "steel hammer"]]
+    config = _config(models, "owlv2-sam")
+    for cls, params in ((Owlv2Detector, config.owlv2), (GroundingDinoDetector, config.grounding_dino)):
+        one = cls(dataclasses.replace(params, batch_size=1, top_k=3), 0.7, device="cpu")
+        three = cls(dataclasses.replace(params, batch_size=3, top_k=3), 0.7, device="cpu")
+        dets = one.detect(images, queries)
+        for d, q, other in zip(dets, queries, three.detect(images, queries)):
+            assert d.scores.shape == (len(q), len(d.boxes)) and d.boxes.shape[1] == 4
+            assert np.all(np.isnan(d.scores) | ((d.scores >= 0) & (d.scores <= 1)))
+            assert ((d.boxes >= 0) & (d.boxes <= SIZE)).all()
+            assert (np.sum(~np.isnan(d.scores), axis=1) <= 3).all()
+            np.testing.assert_allclose(d.boxes, other.boxes, atol=1e-4)
+            np.testing.assert_allclose(d.scores, other.scores, atol=1e-5)
+    sam = SamSegmenter(config.sam, device="cpu")
+    embedded = sam.embed(images)
+    masks, iou = sam.masks_from_boxes(embedded[0], np.array([[10.0, 10.0, 60.0, 50.0], [0, 0, SIZE, SIZE]]))
+    assert masks.shape == (2, SIZE, SIZE) and masks.dtype == bool and iou.shape == (2,)
+    masks, iou = sam.masks_from_points(embedded[1], np.array([[30.0, 40.0]]))
+    assert masks.shape == (1, SIZE, SIZE) and iou.shape == (1,)
+    parts = ClipSegParts(config.clipseg, device="cpu")
+    maps = parts.part_maps(images[:2], ["the handle of the knife", "the head of the spoon"])
+    assert [m.shape for m in maps] == [(SIZE, SIZE)] * 2 and all(0 <= m.min() <= m.max() <= 1 for m in maps)
