@@ -24,7 +24,7 @@ stages:
       - data/render: {persist: true, cache: false}
   ground:
     cmd: python -m pipeline run ground
-    deps: [pipeline, schemas, stages/__init__.py, stages/ground, data/render, data/dedup]
+    deps: [pipeline, schemas, stages/__init__.py, stages/ground, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/render, data/dedup]
     params: [ground]
     outs:
       - data/ground: {persist: true, cache: false}

@@ -132,6 +132,18 @@ ground:
     threshold: 0.4      # on the sigmoid map
     part_mode: clipseg  # clipseg (map >= threshold, AND the object mask) | clipseg+sam (SAM point at the map's peak in the object)
     batch_size: 16      # (image, prompt) pairs per forward
+  review:               # automatic review, every backend (stages/ground/review.py); each rule is a reject reason
+    enabled: true
+    min_image_std: 4.0  # blank_image: grey-level std below this ...
+    max_uniform_share: 0.97 # ... or more than this share of pixels within uniform_tolerance of the median grey
+    uniform_tolerance: 6
+    min_found_share: 0.0 # objects_missing: grounding found less than this share of the named objects (0 = off)
+    size_check: true    # implausible_size: a catalog object's mask long side outside
+    min_length_ratio: 0.2 # [min_length_ratio x shortest, max_length_ratio x longest] catalog length (scaled to the image)
+    max_length_ratio: 1.6
+    clip_model: null    # low_clip_score: a local CLIP folder; the image-description cosine must reach min_clip_score
+    min_clip_score: 0.2
+    device: auto
 
 grasp:
   backend: grconvnet    # the project's own net (models/graspnet/); antipodal = the geometric teacher

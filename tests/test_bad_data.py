@@ -66,7 +66,7 @@ def test_ground_rejects_a_corrupt_image(tmp_path):
            "pose": {"cx": 0.0, "cy": 0.0, "angle_deg": 0.0, "length_px": 1.0, "flip": False, "depth": 0}}
     from pipeline.images import encode_png
 
-    good = encode_png(np.zeros((32, 32, 3), np.uint8))
+    good = encode_png(np.random.default_rng(0).integers(0, 256, (32, 32, 3), dtype=np.uint8))  # not blank
     rows = [
         {"id": "s0", "image": {"bytes": b"\x89PNG truncated", "path": "s0.png"}, "width": 32, "height": 32,
          "objects": [obj], "backend": "hand", "model": None},

@@ -23,6 +23,7 @@ from pipeline.store import ChunkStore
 from stages.ground import GroundConfig, GroundStage
 from stages.ground.assign import Miss, RulesParams, assign_boxes
 from stages.ground.clipseg import ClipSegParams, ClipSegParts
+from stages.ground.review import ReviewParams
 from stages.ground.detectors import GroundingDinoDetector, GroundingDinoParams, Owlv2Detector, Owlv2Params
 from stages.ground.sam import SamParams, SamSegmenter
 from stages.ground.segmenters import build
@@ -31,7 +32,8 @@ from stages.render.depth import DepthParams
 
 RUN = RunParams(seed=3, chunk_size=8)
 SIZE = 128
-OBJECT_REASONS = {"object_not_found", "low_score", "region_claimed", "object_too_small", "mask_at_border", "no_parts"}
+OBJECT_REASONS = {"object_not_found", "low_score", "region_claimed", "object_too_small", "mask_at_border", "no_parts",
+                  "implausible_size"}  # the last: the review (stages/ground/review.py)
 PART_REASONS = {"part_not_found", "part_outside_object", "part_too_small"}
 LOOSE = RulesParams(same_region_iou=0.7, max_mask_iou=1.0, max_border_share=1.0, min_part_inside=0.0)
 
@@ -147,8 +149,10 @@ def data(tmp_path_factory):
 def _config(models, backend, **kw):
     rules = kw.pop("rules", LOOSE)
     threshold = kw.pop("box_threshold", 0.0)
+    # random weights draw masks of any size: the review's size rule (tested on its own and below) is off here
+    review = kw.pop("review", ReviewParams(size_check=False))
     return GroundConfig(
-        backend=backend, device="cpu", min_object_area=1, min_part_area=1, rules=rules,
+        backend=backend, device="cpu", min_object_area=1, min_part_area=1, rules=rules, review=review,
         owlv2=Owlv2Params(model=models["owlv2"], box_threshold=threshold, min_score=0.0, batch_size=2),
         grounding_dino=GroundingDinoParams(model=models["grounding_dino"], box_threshold=threshold, min_score=0.0,
                                            batch_size=2),
@@ -217,6 +221,16 @@ def test_forced_detection_gives_schema_records_the_same_bytes_twice(models, data
     assert row["model"] == f"{detector} + sam + clipseg"  # local folders by name
     _run(data, config, tmp_path / "b")
     assert _bytes(tmp_path / "a") == _bytes(tmp_path / "b")
+
+
+def test_the_review_size_rule_drops_implausible_segmenter_masks(models, data, tmp_path):
+    """With the size rule on, random-weight masks far from the catalog's lengths become implausible_size
+    item rejects; every sample is still accounted for."""
+    config = _config(models, "owlv2-sam", review=ReviewParams(min_length_ratio=0.99, max_length_ratio=1.0))
+    summary, table, rejects = _run(data, config, tmp_path / "a")
+    assert summary.n_in == 3 and summary.n_out + summary.n_rejected == 3
+    assert summary.item_reasons["implausible_size"] >= 1
+    _check_accounting(data, table, rejects)
 
 
 @pytest.mark.parametrize("backend", ["owlv2-sam", "grounding-dino-sam"])

@@ -40,6 +40,7 @@ from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
 from stages.ground import hf
 from stages.ground.assign import RulesParams, border_share, inside_share, mask_iou, resolve_mask_overlaps
+from stages.ground.review import ReviewParams
 from stages.ground.clipseg import ClipSegParams
 from stages.ground.detectors import GroundingDinoParams, Owlv2Params
 from stages.ground.sam import SamParams
@@ -60,6 +61,7 @@ class GroundConfig:
     grounding_dino: GroundingDinoParams = field(default_factory=GroundingDinoParams)
     sam: SamParams = field(default_factory=SamParams)
     clipseg: ClipSegParams = field(default_factory=ClipSegParams)
+    review: ReviewParams = field(default_factory=ReviewParams)  # automatic review, every backend (review.py)
 
     def __post_init__(self) -> None:
         require(self.min_object_area >= 1, "min_object_area", f"must be >= 1, got {self.min_object_area}")
@@ -214,18 +216,24 @@ class GroundStage(Stage):
     reads = ("dedup",)
     config_cls = GroundConfig
     schema = schemas.GROUND
-    code = ("stages/__init__.py", "stages/ground")
+    code = ("stages/__init__.py", "stages/ground", "prompts/catalog.yaml", "prompts/materials.yaml",
+            "prompts/lvis_v1_categories.tsv")
     backends = BACKENDS
 
     def setup(self) -> None:
+        from pipeline.catalog import load_catalog
+        from stages.ground.review import ClipScorer
+
         self.backend = BACKENDS.create(self.config.backend, self.config)
+        self.catalog = load_catalog()  # the length ranges of the size rule
+        review = self.config.review
+        self.clip = ClipScorer(review.clip_model, review.device) if review.enabled and review.clip_model else None
 
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
         """Decode the chunk's images, segment the usable ones in one backend call (the backend batches
         its models), then ground each sample; rejects keep the order of the rows."""
         scenes = [ctx.lookup("dedup", row["id"]) for row in rows]
-        decoded = [self._decode(row) for row in rows]
-        # Image review (stages/ground/review.py) goes here: a sample it rejects never reaches the models.
+        decoded = self._review_images(rows, scenes, [self._decode(row) for row in rows])
         todo = [k for k, d in enumerate(decoded) if not isinstance(d, Reject)]
         found = self.backend.segment([scenes[k] for k in todo], [rows[k] for k in todo], [decoded[k] for k in todo])
         by_row = dict(zip(todo, found))
@@ -247,14 +255,56 @@ class GroundStage(Stage):
                           f"image is {image.shape[1]}x{image.shape[0]}, record says {row['width']}x{row['height']}")
         return image
 
+    def _review_images(self, rows: list[dict], scenes: list[dict], decoded: list) -> list:
+        """Image rules of the review (stages/ground/review.py): a sample they reject never reaches the models."""
+        from stages.ground import review
+
+        p = self.config.review
+        if not p.enabled:
+            return decoded
+        out = list(decoded)
+        for k, image in enumerate(decoded):
+            if not isinstance(image, Reject) and (why := review.blank_image(image, p)):
+                out[k] = Reject(rows[k]["id"], "blank_image", why)
+        if self.clip is not None:
+            todo = [k for k, d in enumerate(out) if not isinstance(d, Reject)]
+            for start in range(0, len(todo), 16):
+                batch = todo[start:start + 16]
+                scores = self.clip.scores([out[k] for k in batch], [scenes[k]["description"] for k in batch])
+                for k, score in zip(batch, scores):
+                    if why := review.low_clip_score(score, p):
+                        out[k] = Reject(rows[k]["id"], "low_clip_score", why)
+        return out
+
+    def _review_objects(self, scene: dict, segments: list[Segment], records: list[dict]):
+        """Object rules of the review: (records kept, (item, reason, detail) dropped, sample reason or None)."""
+        from stages.ground import review
+
+        p = self.config.review
+        if not p.enabled:
+            return records, [], None
+        masks = {seg.object_index: seg.mask for seg in segments}
+        lengths = review.catalog_lengths(scene, self.catalog)
+        kept, dropped = [], []
+        for rec in records:
+            i = rec["object_index"]
+            if why := review.implausible_size(masks[i], lengths[i], p):
+                dropped.append((f"obj{i}", "implausible_size", f"{scene['objects'][i]['name']}: {why}"))
+            else:
+                kept.append(rec)
+        return kept, dropped, review.objects_missing(len(scene["objects"]), len(kept), p)
+
     def _ground(self, sample_id: str, scene: dict, segments: list[Segment],
                 missing: list[tuple[int, str, str]]) -> Iterable[dict | Reject]:
         for i, reason, detail in missing:
             yield Reject(sample_id, reason, detail, item=f"obj{i}")
         records, dropped = ground_objects(scene, segments, self.config, self.backend.rules)
-        for item, reason, detail in dropped:
+        records, reviewed, absent = self._review_objects(scene, segments, records)
+        for item, reason, detail in dropped + reviewed:
             yield Reject(sample_id, reason, detail, item=item)
-        # Description review (stages/ground/review.py) goes here: rules on the records against the scene.
+        if records and absent:
+            yield Reject(sample_id, "objects_missing", absent)
+            return
         if not records:
             yield Reject(sample_id, "nothing_grounded", "no object has a usable mask")
             return
