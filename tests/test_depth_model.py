@@ -16,24 +16,15 @@ from pipeline.images import decode_depth_png, encode_depth_png
 from stages.render import DepthModelParams, RenderConfig
 from stages.render.depth_model import DepthEstimator, relative_to_mm
 from stages.render.hub import content_hash
-from test_render_diffusers import HEIGHT, WIDTH, build_tiny_sd, render_config, run_render, scenes
+from test_render_diffusers import HEIGHT, WIDTH, render_config, run_render, scenes
+from tiny_models import build_tiny_dpt, build_tiny_sd
 
 MAPPING = {"low_percentile": 2.0, "high_percentile": 98.0, "near_mm": 600.0, "far_mm": 700.0}
 
 
 @pytest.fixture(scope="module")
 def tiny_dpt(tmp_path_factory) -> Path:
-    import torch
-    from transformers import DPTConfig, DPTForDepthEstimation, DPTImageProcessorPil
-
-    folder = tmp_path_factory.mktemp("tiny-dpt")
-    torch.manual_seed(0)
-    config = DPTConfig(hidden_size=32, num_hidden_layers=4, num_attention_heads=4, intermediate_size=37, image_size=32,
-                       patch_size=8, neck_hidden_sizes=[16, 16, 32, 32], fusion_hidden_size=16,
-                       backbone_out_indices=[0, 1, 2, 3], reassemble_factors=[4, 2, 1, 0.5])
-    DPTForDepthEstimation(config).save_pretrained(folder)
-    DPTImageProcessorPil(size={"height": 32, "width": 32}).save_pretrained(folder)
-    return folder
+    return build_tiny_dpt(tmp_path_factory.mktemp("tiny-dpt"))
 
 
 @pytest.fixture(scope="module")

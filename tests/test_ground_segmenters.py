@@ -7,12 +7,10 @@ schema, masks within the image, same bytes on a rerun), not accuracy."""
 from __future__ import annotations
 
 import dataclasses
-import json
 
 import numpy as np
 import pyarrow as pa
 import pytest
-import torch
 
 import schemas
 from pipeline.config import RunParams
@@ -29,6 +27,7 @@ from stages.ground.sam import SamParams, SamSegmenter
 from stages.ground.segmenters import build
 from stages.render import RenderConfig, RenderStage
 from stages.render.depth import DepthParams
+from tiny_models import build_ground_models
 
 RUN = RunParams(seed=3, chunk_size=8)
 SIZE = 128
@@ -38,89 +37,10 @@ PART_REASONS = {"part_not_found", "part_outside_object", "part_too_small"}
 LOOSE = RulesParams(same_region_iou=0.7, max_mask_iou=1.0, max_border_share=1.0, min_part_inside=0.0)
 
 
-def _clip_tokenizer(folder, max_length):
-    """A byte-level CLIP tokenizer on printable ASCII, no merges; bos/eos last in the vocabulary (OWL
-    takes the highest id in a query as its end token)."""
-    from transformers import CLIPTokenizer
-
-    chars = [chr(c) for c in range(33, 127)]  # bytes that the byte-level table maps to themselves
-    tokens = chars + [c + "</w>" for c in chars] + ["<|startoftext|>", "<|endoftext|>"]
-    (folder / "vocab.json").write_text(json.dumps({t: i for i, t in enumerate(tokens)}))
-    (folder / "merges.txt").write_text("#version: 0.2\n")
-    return CLIPTokenizer(str(folder / "vocab.json"), str(folder / "merges.txt"), model_max_length=max_length), len(tokens)
-
-
-def _text(n, width, positions):
-    return {"vocab_size": n, "hidden_size": width, "intermediate_size": 2 * width, "num_hidden_layers": 1,
-            "num_attention_heads": 2, "max_position_embeddings": positions, "bos_token_id": n - 2, "eos_token_id": n - 1}
-
-
-def _vision(image_size, patch_size, layers=1):
-    return {"hidden_size": 32, "intermediate_size": 64, "num_hidden_layers": layers, "num_attention_heads": 2,
-            "image_size": image_size, "patch_size": patch_size}
-
-
 @pytest.fixture(scope="module")
 def models(tmp_path_factory):
     """Folders of tiny OWLv2, Grounding DINO, SAM and CLIPSeg models (random weights, seed 0)."""
-    from transformers import (BertTokenizer, CLIPSegConfig, CLIPSegForImageSegmentation, CLIPSegProcessor,
-                              GroundingDinoConfig, GroundingDinoForObjectDetection, GroundingDinoProcessor,
-                              Owlv2Config, Owlv2ForObjectDetection, Owlv2Processor, SamConfig, SamModel, SamProcessor)
-    from transformers.models.grounding_dino.image_processing_pil_grounding_dino import GroundingDinoImageProcessorPil
-    from transformers.models.owlv2.image_processing_pil_owlv2 import Owlv2ImageProcessorPil
-    from transformers.models.sam.image_processing_pil_sam import SamImageProcessorPil
-    from transformers.models.vit.image_processing_pil_vit import ViTImageProcessorPil
-
-    root = tmp_path_factory.mktemp("tiny-ground-models")
-    out = {k: root / k for k in ("owlv2", "grounding_dino", "sam", "clipseg")}
-    for f in out.values():
-        f.mkdir()
-    torch.manual_seed(0)
-
-    tok, n = _clip_tokenizer(out["owlv2"], 16)
-    # OWLv2's class head maps vision features to the text width: text hidden size = projection_dim
-    owl = Owlv2ForObjectDetection(Owlv2Config(text_config=_text(n, 32, 16), vision_config=_vision(64, 16),
-                                              projection_dim=32))
-    with torch.no_grad():  # logits = cosine in [-1, 1] (random shift/scale layers saturate the sigmoid)
-        for layer in (owl.class_head.logit_shift, owl.class_head.logit_scale):
-            layer.weight.zero_()
-    owl.save_pretrained(out["owlv2"])
-    Owlv2Processor(image_processor=Owlv2ImageProcessorPil(size={"height": 64, "width": 64}),
-                   tokenizer=tok).save_pretrained(out["owlv2"])
-
-    words = ["[PAD]", "[UNK]", "[CLS]", "[SEP]", "[MASK]", "."] + [chr(c) for c in range(97, 123)] + \
-        ["##" + chr(c) for c in range(97, 123)]  # any lowercase word, letter by letter
-    (out["grounding_dino"] / "vocab.txt").write_text("\n".join(words) + "\n")
-    # d_model is a multiple of 32 (GroupNorm groups); two decoder layers (the box heads are tied layer to layer)
-    gd = GroundingDinoConfig(
-        backbone_config={"model_type": "swin", "embed_dim": 8, "depths": [1, 1, 1, 1], "num_heads": [1, 1, 1, 1],
-                         "window_size": 4, "image_size": 128, "out_indices": [2, 3, 4]},
-        text_config={"model_type": "bert", "vocab_size": len(words), "hidden_size": 32, "num_hidden_layers": 1,
-                     "num_attention_heads": 2, "intermediate_size": 32, "max_position_embeddings": 64},
-        num_queries=20, encoder_layers=1, decoder_layers=2, d_model=32, encoder_ffn_dim=32, decoder_ffn_dim=32,
-        encoder_attention_heads=2, decoder_attention_heads=2, encoder_n_points=2, decoder_n_points=2, max_text_len=48)
-    GroundingDinoForObjectDetection(gd).save_pretrained(out["grounding_dino"])
-    GroundingDinoProcessor(image_processor=GroundingDinoImageProcessorPil(size={"shortest_edge": 128, "longest_edge": 128}),
-                           tokenizer=BertTokenizer(str(out["grounding_dino"] / "vocab.txt"))).save_pretrained(out["grounding_dino"])
-
-    sam = SamConfig(vision_config={"hidden_size": 16, "output_channels": 16, "num_hidden_layers": 2,
-                                   "num_attention_heads": 2, "image_size": 64, "patch_size": 8, "window_size": 4,
-                                   "global_attn_indexes": [1], "num_pos_feats": 8, "mlp_dim": 32},
-                    prompt_encoder_config={"hidden_size": 16, "image_size": 64, "patch_size": 8, "mask_input_channels": 4},
-                    mask_decoder_config={"hidden_size": 16, "mlp_dim": 32, "num_attention_heads": 2,
-                                         "iou_head_hidden_dim": 16})
-    SamModel(sam).save_pretrained(out["sam"])
-    SamProcessor(image_processor=SamImageProcessorPil(size={"longest_edge": 64},
-                                                      pad_size={"height": 64, "width": 64})).save_pretrained(out["sam"])
-
-    tok, n = _clip_tokenizer(out["clipseg"], 32)
-    CLIPSegForImageSegmentation(CLIPSegConfig(text_config=_text(n, 32, 32), vision_config=_vision(32, 8, layers=3),
-                                              projection_dim=16, extract_layers=[1, 2], reduce_dim=16,
-                                              decoder_num_attention_heads=2, decoder_intermediate_size=32)
-                                ).save_pretrained(out["clipseg"])
-    CLIPSegProcessor(image_processor=ViTImageProcessorPil(size={"height": 32, "width": 32}),
-                     tokenizer=tok).save_pretrained(out["clipseg"])
-    return {k: str(v) for k, v in out.items()}
+    return build_ground_models(tmp_path_factory.mktemp("tiny-ground-models"))
 
 
 def _obj(key, parts):

@@ -21,43 +21,11 @@ from pipeline.store import ChunkStore
 from stages.render import DiffusersParams, RenderConfig, RenderStage
 from stages.render.diffusion import DiffusersRenderer, fit_prompt, fit_to_size, sample_seed
 from stages.render.hub import content_hash, folder_revision, placement
+from tiny_models import build_tiny_sd
 
-# printable ASCII, each also as a word end, two merges, then bos/eos last (DESIGN.md section 6)
-CHARS = [chr(i) for i in range(33, 127)]
-VOCAB = CHARS + [c + "</w>" for c in CHARS] + ["an", "and</w>", "<|startoftext|>", "<|endoftext|>"]
-MERGES = "#version: 0.2\na n\nan d</w>\n"
 LONG = " ".join(["a small red ceramic mug and a steel knife"] * 12)  # 108 words: far over 77 tokens
 DESCRIPTIONS = ["A red mug and a steel fork on a wooden table.", LONG, "A yellow banana beside a glass bowl."]
 WIDTH, HEIGHT = 48, 40  # the tiny model generates 32 x 32: cropped to 32 x 27, then enlarged
-
-
-def build_tiny_sd(folder: Path, seed: int = 0) -> Path:
-    """A random StableDiffusionPipeline (32 px native, 4-channel latents at 16 px) saved to ``folder``."""
-    import torch
-    from diffusers import AutoencoderKL, DDIMScheduler, StableDiffusionPipeline, UNet2DConditionModel
-    from transformers import CLIPTextConfig, CLIPTextModel, CLIPTokenizer
-
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / "vocab.json").write_text(json.dumps({t: i for i, t in enumerate(VOCAB)}))
-    (folder / "merges.txt").write_text(MERGES)
-    tok = CLIPTokenizer(str(folder / "vocab.json"), str(folder / "merges.txt"), model_max_length=77)
-    torch.manual_seed(seed)
-    unet = UNet2DConditionModel(
-        block_out_channels=(32, 64), layers_per_block=1, sample_size=16, in_channels=4, out_channels=4,
-        down_block_types=("DownBlock2D", "CrossAttnDownBlock2D"), up_block_types=("CrossAttnUpBlock2D", "UpBlock2D"),
-        cross_attention_dim=32, attention_head_dim=4)
-    vae = AutoencoderKL(block_out_channels=(32, 64), in_channels=3, out_channels=3, latent_channels=4, sample_size=32,
-                        down_block_types=("DownEncoderBlock2D",) * 2, up_block_types=("UpDecoderBlock2D",) * 2)
-    text = CLIPTextModel(CLIPTextConfig(
-        vocab_size=len(VOCAB), hidden_size=32, intermediate_size=37, num_hidden_layers=2, num_attention_heads=4,
-        max_position_embeddings=77, bos_token_id=tok.bos_token_id, eos_token_id=tok.eos_token_id,
-        pad_token_id=tok.pad_token_id))
-    scheduler = DDIMScheduler(beta_start=0.00085, beta_end=0.012, beta_schedule="scaled_linear", clip_sample=False,
-                              set_alpha_to_one=False, steps_offset=1)
-    pipe = StableDiffusionPipeline(unet=unet, vae=vae, text_encoder=text, tokenizer=tok, scheduler=scheduler,
-                                   safety_checker=None, feature_extractor=None, requires_safety_checker=False)
-    pipe.save_pretrained(folder / "sd")
-    return folder / "sd"
 
 
 @pytest.fixture(scope="module")

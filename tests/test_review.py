@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
 
 from stages.ground.review import (ClipScorer, ReviewParams, blank_image, implausible_size, long_side,
                                   low_clip_score, objects_missing)
+from tiny_models import build_tiny_clip
 
 P = ReviewParams()
 
@@ -49,43 +48,9 @@ def test_mask_long_side_and_size_rule():
     assert "10 px < 11" in implausible_size(half, (110, 190), P)
 
 
-def byte_level_alphabet() -> list[str]:
-    """The 256 characters a byte-level BPE writes bytes as: printable Latin-1 stands for itself, every other
-    byte for a code point from 256 up, in byte order."""
-    keep = [*range(ord("!"), ord("~") + 1), *range(0xA1, 0xAC + 1), *range(0xAE, 0xFF + 1)]
-    out, extra = [], 0
-    for b in range(256):
-        if b in keep:
-            out.append(chr(b))
-        else:
-            out.append(chr(256 + extra))
-            extra += 1
-    return out
-
-
 @pytest.fixture(scope="module")
 def tiny_clip(tmp_path_factory):
-    from transformers import CLIPConfig, CLIPImageProcessor, CLIPModel, CLIPProcessor, CLIPTokenizer
-
-    folder = tmp_path_factory.mktemp("tiny-clip")
-    chars = byte_level_alphabet()
-    tokens = chars + [c + "</w>" for c in chars] + ["<|startoftext|>", "<|endoftext|>"]  # bos/eos last
-    (folder / "vocab.json").write_text(json.dumps({t: i for i, t in enumerate(tokens)}))
-    (folder / "merges.txt").write_text("#version: 0.2\n")
-    tok = CLIPTokenizer(str(folder / "vocab.json"), str(folder / "merges.txt"))
-    proc = CLIPProcessor(image_processor=CLIPImageProcessor(size={"shortest_edge": 32}, crop_size=32), tokenizer=tok)
-    import torch
-
-    torch.manual_seed(0)
-    cfg = CLIPConfig(text_config={"vocab_size": len(tokens), "hidden_size": 32, "intermediate_size": 64,
-                                  "num_hidden_layers": 2, "num_attention_heads": 2, "max_position_embeddings": 77,
-                                  "bos_token_id": len(tokens) - 2, "eos_token_id": len(tokens) - 1},
-                     vision_config={"hidden_size": 32, "intermediate_size": 64, "num_hidden_layers": 2,
-                                    "num_attention_heads": 2, "image_size": 32, "patch_size": 8},
-                     projection_dim=16)
-    CLIPModel(cfg).save_pretrained(folder)
-    proc.save_pretrained(folder)
-    return folder
+    return build_tiny_clip(tmp_path_factory.mktemp("tiny-clip"))
 
 
 def test_clip_scores_through_from_pretrained(tiny_clip):
