@@ -64,7 +64,7 @@ def build_full(root: Path) -> dict[str, str]:
                             sample_size=512, down_block_types=("DownEncoderBlock2D",) * 4,
                             up_block_types=("UpDecoderBlock2D",) * 4)
         scheduler = EulerDiscreteScheduler(beta_start=0.00085, beta_end=0.012, beta_schedule="scaled_linear",
-                                           timestep_spacing="trailing")
+                                           timestep_spacing="trailing", steps_offset=1)
         StableDiffusionPipeline(unet=unet, vae=vae, text_encoder=text, tokenizer=tok, scheduler=scheduler,
                                 safety_checker=None, feature_extractor=None, requires_safety_checker=False
                                 ).to(torch.float16).save_pretrained(out["sd"] / "pipe")

@@ -20,11 +20,9 @@ Modes:
 from __future__ import annotations
 
 import collections
-import dataclasses
-import json
 import sys
 import time
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar

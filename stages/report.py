@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 import pyarrow.compute as pc
-import pyarrow.parquet as pq
 
 from pipeline.runner import RunSummary, Selection, Stage
 from pipeline.store import ChunkStore, write_json

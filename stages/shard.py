@@ -25,10 +25,10 @@ from pathlib import Path
 import pyarrow as pa
 
 import schemas
-from pipeline.config import require, to_dict
+from pipeline.config import require
 from pipeline.runner import (AccountingError, MissingInputError, Reject, RunSummary, Selection, Stage, debug_root,
                              progress_bar)
-from pipeline.store import ChunkStore, code_version, fingerprint, write_json, write_parquet
+from pipeline.store import ChunkStore, code_version, fingerprint, write_parquet
 
 SOURCES = ("split", "dedup", "render", "ground", "grasp", "filter")
 READ_COLUMNS = {"grasp": ["id", "backend", "model"]}  # the candidates themselves come scored from filter

@@ -5,7 +5,7 @@ import pytest
 
 from pipeline.catalog import load_catalog
 from pipeline.config import RunParams
-from pipeline.runner import Reject, Stage, run_stage
+from pipeline.runner import run_stage
 from stages.scenes import BACKENDS, ScenesConfig, ScenesStage, SceneError, validate_scene
 from stages.scenes.template import TemplateBackend, article, join_list
 

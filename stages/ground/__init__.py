@@ -38,7 +38,7 @@ from pipeline.images import ImageDecodeError, decode_image
 from pipeline.masks import bbox_xyxy, decode_mask, encode_mask
 from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
-from stages.ground import hf
+from pipeline import devices
 from stages.ground.assign import RulesParams, border_share, inside_share, mask_iou, resolve_mask_overlaps
 from stages.ground.review import ReviewParams
 from stages.ground.clipseg import ClipSegParams
@@ -66,8 +66,8 @@ class GroundConfig:
     def __post_init__(self) -> None:
         require(self.min_object_area >= 1, "min_object_area", f"must be >= 1, got {self.min_object_area}")
         require(self.min_part_area >= 1, "min_part_area", f"must be >= 1, got {self.min_part_area}")
-        require(hf.valid_device(self.device), "device", f"must be {hf.DEVICES_HELP}, got {self.device!r}")
-        require(self.dtype in hf.DTYPES, "dtype", f"must be one of {', '.join(hf.DTYPES)}, got {self.dtype!r}")
+        require(devices.valid_device(self.device), "device", f"must be {devices.DEVICES}, got {self.device!r}")
+        require(self.dtype in devices.DTYPES, "dtype", f"must be one of {', '.join(devices.DTYPES)}, got {self.dtype!r}")
 
 
 @dataclass

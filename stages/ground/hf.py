@@ -1,30 +1,19 @@
 """Where the ground stage's transformers models run, and how their names enter provenance.
 
-``device: auto`` takes CUDA when torch sees it, else the CPU; ``dtype: auto`` is bfloat16 on CUDA and
-float32 on the CPU (half-precision matmuls are slow or missing there). torch is imported on call, never
-at import.
+Placement follows :mod:`pipeline.devices`, with ``dtype: auto`` bfloat16 on CUDA (float32 on the CPU).
+torch is imported on call, never at import.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-DEVICES_HELP = "auto, cpu or cuda[:N]"
-DTYPES = ("auto", "float32", "bfloat16", "float16")
+from pipeline.devices import placement
 
 
-def valid_device(device: str) -> bool:
-    return device in ("auto", "cpu") or device == "cuda" or (device.startswith("cuda:") and device[5:].isdigit())
-
-
-def resolve(device: str, dtype: str):
-    """``(device, torch dtype)`` for the config values (see the module docstring)."""
-    import torch
-
-    dev = ("cuda" if torch.cuda.is_available() else "cpu") if device == "auto" else device
-    if dtype == "auto":
-        dtype = "bfloat16" if dev.startswith("cuda") else "float32"
-    return dev, getattr(torch, dtype)
+def resolve(device: str, dtype: str, key: str = "ground"):
+    """``(device, torch dtype)``: :func:`pipeline.devices.placement` with bfloat16 on CUDA."""
+    return placement(device, dtype, key, cuda_dtype="bfloat16")
 
 
 def model_label(model: str) -> str:

@@ -54,7 +54,7 @@ from pipeline.config import require
 from stages.render.procedural import _raster_local, object_geometry
 
 __all__ = ["DepthParams", "HANDLE_WORDS", "REF_SIZE", "pixel_mm", "part_kind", "surface_depth",
-           "height_map", "depth_map", "encode_depth_png", "decode_depth_png"]
+           "height_map", "depth_map"]  # the PNG codec lives in pipeline/images.py
 
 REF_SIZE = 416  # image side (px) at which ``DepthParams.mm_per_px`` holds
 ROUND_SHAPES = frozenset({"ellipse", "ring"})

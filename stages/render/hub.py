@@ -12,8 +12,7 @@ Shared by the ``diffusers`` render backend (:mod:`stages.render.diffusion`) and 
   skipped): one line ``<relative posix path>\\t<size in bytes>\\t<sha256 of the content>\\n`` per file, in
   sorted path order, hashed together. So renaming, resizing or editing any of those files changes it, and
   loading the same folder twice gives the same value.
-- **Placement.** ``device: auto`` is ``cuda`` when torch sees a CUDA device, else ``cpu``; ``cuda`` asked for
-  without one is an error naming the key. ``dtype: auto`` is float16 on CUDA and float32 on the CPU.
+- **Placement**: :mod:`pipeline.devices` (``dtype: auto`` is float16 on CUDA, float32 on the CPU).
 """
 
 from __future__ import annotations
@@ -23,19 +22,13 @@ import re
 from pathlib import Path
 
 from pipeline.checks import looks_like_path
+from pipeline.devices import DEVICES, DTYPES, placement, valid_device
 
 __all__ = ["WEIGHT_SUFFIXES", "DEVICES", "DTYPES", "valid_device", "local_folder", "folder_revision", "content_hash",
            "placement"]
 
 WEIGHT_SUFFIXES = frozenset({".json", ".safetensors", ".bin", ".txt", ".model", ".pt", ".pth", ".ckpt"})
-DTYPES = ("auto", "float32", "float16", "bfloat16")
-DEVICES = "auto, cpu, cuda or cuda:N"
 _COMMIT = re.compile(r"^[0-9a-f]{40}$")
-
-
-def valid_device(device: str) -> bool:
-    """Whether ``device`` is ``auto``, ``cpu``, ``cuda`` or ``cuda:N``."""
-    return device in ("auto", "cpu", "cuda") or re.fullmatch(r"cuda:\d+", device) is not None
 
 
 def local_folder(model: str, key: str) -> Path | None:
@@ -73,17 +66,3 @@ def folder_revision(folder: Path) -> str:
     if folder.parent.name == "snapshots" and _COMMIT.match(folder.name):
         return folder.name
     return content_hash(folder)
-
-
-def placement(device: str, dtype: str, key: str):
-    """``(device, torch dtype)`` for the params ``device`` / ``dtype`` of section ``key`` (module doc)."""
-    import torch
-
-    if device == "auto":
-        device = "cuda" if torch.cuda.is_available() else "cpu"
-    elif device.startswith("cuda") and not torch.cuda.is_available():
-        raise ValueError(f"{key}.device: {device!r} asked for, and torch sees no CUDA device here "
-                         "(use device: auto or cpu)")
-    if dtype == "auto":
-        dtype = "float16" if device.startswith("cuda") else "float32"
-    return device, getattr(torch, dtype)
