@@ -11,7 +11,7 @@ export HF_HUB_OFFLINE := 1
 export TOKENIZERS_PARALLELISM := false
 export PATH := $(CURDIR)/$(BIN):$(PATH)
 
-.PHONY: install repro test test-fast test-gemma bench clean train-data train-grasp
+.PHONY: install repro test test-fast test-gemma lock-check bench clean train-data train-grasp
 
 $(STAMP): pyproject.toml requirements.lock
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -28,6 +28,10 @@ test: $(STAMP)
 
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -m "not slow"
+
+# The committed dvc.lock must match the committed code and params (refresh: make repro, commit dvc.lock).
+lock-check: $(STAMP)
+	$(BIN)/python .ci/check_lock.py
 
 # Opt-in: the transformers scenes backend on the real gemma-3-270m GGUF (a few minutes on a CPU).
 test-gemma: $(STAMP)

@@ -22,6 +22,7 @@ from stages.filter import NEGATIVE_REASONS
 import schemas
 
 CHUNKED = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split")
+REVIEW_REASONS = ("blank_image", "low_clip_score", "implausible_size", "objects_missing")  # stages/ground/review.py
 
 
 @dataclass(frozen=True)
@@ -233,6 +234,8 @@ def build_metrics(data_dir: Path) -> dict:
         "dedup": {"kept_nearest_F1": _quantiles(nearest.astype(np.float64)),
                   "dropped": stages["dedup"]["rejected"]},
         "language": language_stats(_kept_scenes(dstore)),
+        "review": {reason: stages["ground"]["reasons"].get(reason, 0) + stages["ground"]["item_reasons"].get(reason, 0)
+                   for reason in REVIEW_REASONS},  # what each automatic review rule removed (ground.review)
         "torque": grasp_stats,
         "grasp_eval": _grasp_eval(data_dir),
         "split": {

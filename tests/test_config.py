@@ -119,3 +119,15 @@ def test_cli_fails_at_start_naming_the_key(tmp_path):
     assert r.returncode == 2 and "render.backend: render: unknown backend 'nope' (available: diffusers, procedural)" in r.stderr
     r = _cli(tmp_path, "seed: 1\n", "run", "ground", "--data", str(tmp_path / "data"))
     assert r.returncode == 1 and "run the 'render' stage first" in r.stderr
+
+
+def test_outside_the_environment_the_cli_says_how_to_run():
+    """`python -m pipeline` without the project's packages (here: -S, no site-packages) explains itself."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    r = subprocess.run([sys.executable, "-S", "-m", "pipeline", "check"], cwd=Path(__file__).resolve().parents[1],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "not the project's environment" in r.stderr and "make repro" in r.stderr
+    assert "Traceback" not in r.stderr

@@ -62,6 +62,11 @@ def test_metrics_account_for_every_scene(run_a):
     rows = sum(pq.ParquetFile(p).metadata.num_rows for p in (run_a / "shards").glob("*.parquet"))
     assert rows == acc["in_shards"] == sum(m["split"]["images"].values())
     assert m["torque"]["grasps"] > 0 and 0 < m["torque"]["positive_fraction"] <= 1
+    # the review's rules all report, and none removes a procedural image
+    assert m["review"] == {"blank_image": 0, "low_clip_score": 0, "implausible_size": 0, "objects_missing": 0}
+    lang = m["language"]  # paper Fig. 2b/2c figures over the kept scenes
+    assert lang["scenes"] == m["stages"]["dedup"]["out"] and lang["object_names"]["distinct"] >= 2
+    assert sum(lang["description_words"]["histogram"].values()) == lang["scenes"]
 
 
 def test_shards_load_with_datasets_and_pandas(run_a):
