@@ -1,57 +1,161 @@
+"""dedup: keep-first near-duplicates by BERTScore F1 over retrieved candidates, and the stage.
+
+Most tests use bag-of-words encodings built by hand (each word a one-hot token, uniform weights), whose
+BERTScore F1 can be worked out on paper: P = share of the scene's words found in the other, R = the
+other way round, F1 = 2PR / (P + R). The ``slow`` ones load the packaged MiniLM.
+"""
+
+from __future__ import annotations
+
+import os
+
 import numpy as np
 import pytest
-import torch
 
-from stages.dedup import DedupConfig, deduplicate
+import stages.dedup as dd
+from stages.dedup import DedupConfig, Encoded, KeepFirst, bertscore_f1, find_duplicates
 
-
-def jaccard(scene, refs):
-    x = set(scene[1].lower().split())
-    return np.array([len(x & set(t.lower().split())) / len(x | set(t.lower().split())) for _, t in refs])
+WORDS = [f"w{i}" for i in range(40)]
 
 
-SCENES = [
-    ("s0", "a steel knife and a plate on a wooden table"),
-    ("s1", "a steel knife and a plate on a wooden table"),  # exact duplicate of s0
-    ("s2", "a red mug beside a pair of scissors on a desk"),
-    # word sets: s0 = {a steel knife and plate on wooden table} (8); s3 adds {an, oak}, drops wooden: 7 / 10
-    ("s3", "a steel knife and a plate on an oak table"),
-    # s2 = {a red mug beside pair of scissors on desk} (9); s4 adds white: 9 / 10
-    ("s4", "a red mug beside a pair of scissors on a white desk"),
-]
+def bow(texts: list[str]) -> Encoded:
+    """Bag-of-words encodings: token = one-hot of its word, weights 1/L, pooled = normalised word counts."""
+    dim = len(WORDS)
+    rows = [[WORDS.index(w) for w in t.split()] for t in texts]
+    tokens = np.concatenate([np.eye(dim, dtype=np.float32)[r] for r in rows])
+    weights = np.concatenate([np.full(len(r), 1 / len(r), np.float32) for r in rows])
+    pooled = np.stack([np.bincount(r, minlength=dim) for r in rows]).astype(np.float32)
+    pooled /= np.linalg.norm(pooled, axis=1, keepdims=True)
+    offsets = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
+    return Encoded(tokens, weights, offsets, pooled)
 
 
-def test_planted_duplicates_by_hand():
-    d = deduplicate(SCENES, [], jaccard, threshold=0.85)
-    assert [x.kept for x in d] == [True, False, True, True, False]
-    assert d[1].nearest_id == "s0" and d[1].score == pytest.approx(1.0)
-    assert d[3].nearest_id == "s0" and d[3].score == pytest.approx(0.7)
-    assert d[4].nearest_id == "s2" and d[4].score == pytest.approx(0.9)
-    assert d[0].nearest_id is None and d[0].score is None
+def words(*idx: int) -> str:
+    return " ".join(WORDS[i] for i in idx)
 
 
-def test_only_kept_scenes_count_and_threshold_is_strict():
-    # s1 is dropped, so a later copy of s1 is compared with s0 (kept), not with s1
-    d = deduplicate([("t", SCENES[0][1])], [SCENES[2]], jaccard, threshold=0.85)
-    assert d[0].kept and d[0].nearest_id == "s2"
-    d = deduplicate(SCENES[3:4], SCENES[:1], jaccard, threshold=0.7)  # equal to the threshold: kept
-    assert d[0].kept
+def decide(texts, threshold=0.85, candidates=64, blocks=None):
+    """Decisions for ``texts`` fed to one KeepFirst in blocks of the given sizes (default: one block)."""
+    blocks = blocks or [len(texts)]
+    out, s = [], 0
+    with KeepFirst(len(WORDS), threshold, candidates) as index:
+        for b in blocks:
+            out += index.decide(bow(texts[s:s + b]))
+            s += b
+        return out, index.exact_pairs
 
 
-def test_candidate_retrieval_scores_only_the_nearest():
-    # embeddings: unit vectors; the query is nearest to k1, so with candidates=1 only k1 is scored
-    kept = [("k0", "x y z"), ("k1", "a b c")]
-    new = [("n", "a b c")]
-    emb = {"k0": np.array([1.0, 0.0]), "k1": np.array([0.0, 1.0]), "n": np.array([0.0, 1.0])}
-    calls = []
+A = words(*range(8))  # eight words: weights 1/8, so the F1 values below are exact in float32
+B = words(*range(7), 30)  # A with one word replaced: P = R = 7/8, F1 = 0.875
+C = words(*range(6), 30, 31)  # B with one more: F1(B, C) = 0.875, F1(A, C) = 0.75
+D = words(*range(20, 28))  # no word in common with A, B, C: F1 = 0
 
-    def scorer(scene, refs):
-        calls.append([i for i, _ in refs])
-        return jaccard(scene, refs)
 
-    d = deduplicate(new, kept, scorer, 0.85, candidates=1, embeddings=emb)
-    assert calls == [["k1"]]
-    assert not d[0].kept and d[0].nearest_id == "k1"
+def test_bertscore_f1_by_hand():
+    enc = bow([A, B, C, D, words(0, 1, 2, 3), words(0, 1, 2, 3, 4)])
+    q_tok, q_w = enc.sentence(0)
+    rows = slice(enc.offsets[1], enc.offsets[4])
+    f = bertscore_f1(q_tok, q_w, enc.tokens[rows], enc.weights[rows], enc.offsets[1:4] - enc.offsets[1])
+    np.testing.assert_allclose(f, [0.875, 0.75, 0.0], atol=1e-6)
+    # P = 1 (every word of the short one is in the long one), R = 4/5: F1 = 2 * 0.8 / 1.8
+    f = bertscore_f1(*enc.sentence(4), *enc.sentence(5), np.array([0]))
+    np.testing.assert_allclose(f, [8 / 9], atol=1e-6)
+
+
+def test_keep_first_chain_compares_c_with_kept_a_only():
+    d, _ = decide([A, B, C, D])
+    assert [x.kept for x in d] == [True, False, True, True]
+    assert d[0].nearest is None and d[0].score is None
+    assert (d[1].nearest, d[1].score) == (0, 0.875)  # B ~ A: dropped
+    # C ~ B (0.875) but B was dropped: C is compared with A only (0.75), kept, nearest A (position 0)
+    assert d[2].kept and (d[2].nearest, d[2].score) == (0, 0.75)
+    assert d[3].kept and (d[3].nearest, d[3].score) == (0, 0.0)  # 0 against A and C: the earlier
+
+
+def test_threshold_is_strict_and_the_match_is_the_best_scoring_kept_scene():
+    d, _ = decide([A, C], threshold=0.75)  # F1 = 0.75 exactly is not above 0.75
+    assert d[1].kept and d[1].score == 0.75
+    # e is above the threshold against A (5/8) and f (7/8), both kept: matched to f, the best, not the earlier
+    f = words(0, 1, 2, 3, 10, 11, 12, 13)  # 0.5 against A: kept
+    e = words(0, 1, 2, 3, 4, 10, 11, 12)
+    d, _ = decide([A, f, e], threshold=0.6)
+    assert d[1].kept and not d[2].kept and (d[2].nearest, d[2].score) == (1, 0.875)
+
+
+def test_equal_scores_and_equal_cosines_go_to_the_earliest_kept_scene(monkeypatch):
+    monkeypatch.setattr(dd, "_TILE_ELEMENTS", 6)  # tiles of 2k rows: several tiles, every merge path
+    # four words: pooled entries 1/2, so every cosine and F1 is exact and copies tie exactly (a cosine
+    # computed in two different matrix products may otherwise differ in its last bit)
+    copies = [words(0, 1, 2, 3)] * 40  # more ties than numpy's small-array (stable) sorts see
+    for blocks in ([40], [1, 39], [13, 14, 13], [1] * 40):
+        d, pairs = decide(copies, threshold=1.0, candidates=1, blocks=blocks)  # F1 = 1 is not above 1: kept
+        assert all(x.kept for x in d) and [x.nearest for x in d] == [None] + [0] * 39, blocks
+        assert pairs == 39  # one candidate each: the first copy
+    for candidates, blocks in ((0, [40]), (3, [1] * 40), (3, [13, 14, 13])):  # equal F1: the first copy
+        d, _ = decide(copies, threshold=1.0, candidates=candidates, blocks=blocks)
+        assert [x.nearest for x in d] == [None] + [0] * 39, (candidates, blocks)
+
+
+def test_equal_scores_go_to_the_earlier_scene_whatever_the_retrieval_order():
+    q = words(0, 1, 2, 3)
+    early = words(0, 0, 0, 0, 1, 2, 8, 9)  # F1 with q: P = 3/4, R = 6/8, so 0.75; cosine 0.67
+    late = words(0, 1, 2, 10)  # F1 with q 0.75 too, cosine 0.75: retrieved first
+    d, _ = decide([early, late, q], threshold=0.8, candidates=2, blocks=[2, 1])
+    assert all(x.kept for x in d) and (d[2].nearest, d[2].score) == (0, 0.75)
+
+
+def test_retrieval_is_the_exact_top_k_among_kept_scenes(monkeypatch):
+    monkeypatch.setattr(dd, "_TILE_ELEMENTS", 50)
+    rng = np.random.default_rng(3)
+
+    def units(n):  # four entries +-1/2, the rest 0: unit norm, and every cosine is a multiple of 1/4, exactly
+        v = np.zeros((n, 8), np.float32)
+        for row in v:
+            row[rng.choice(8, 4, replace=False)] = rng.choice([-0.5, 0.5], 4)
+        return v
+
+    stored, q = units(300), units(9)  # many exact ties
+    with KeepFirst(8, 0.85, 7) as index:
+        one = np.zeros((1, 8), np.float32)
+        for row in stored:  # one token each: retrieval only looks at the pooled vectors
+            index.add(Encoded(one, np.ones(1, np.float32), np.array([0, 1]), row[None]))
+        vals, pos = index._nearest(q, 7)
+    sims = q @ stored.T
+    for r in range(len(q)):
+        want = np.lexsort((np.arange(300), -sims[r]))[:7]  # highest cosine, then the earlier scene
+        assert sorted(pos[r]) == sorted(want)
+        np.testing.assert_array_equal(np.sort(vals[r]), np.sort(sims[r, want]))
+
+
+def test_candidates_bound_the_exact_evaluations():
+    texts = [A, D, words(*range(10, 18)), words(*range(32, 40)), B, C]
+    d_all, pairs_all = decide(texts, candidates=0)  # every earlier kept scene
+    assert pairs_all == 0 + 1 + 2 + 3 + 4 + 4  # B is dropped, so C meets 4 kept scenes
+    d_k, pairs_k = decide(texts, candidates=2)
+    assert pairs_k == 0 + 1 + 2 + 2 + 2 + 2
+    assert [(x.kept, x.nearest) for x in d_k] == [(x.kept, x.nearest) for x in d_all]  # the nearest suffices
+
+
+def test_block_boundaries_do_not_change_decisions():
+    texts = [A, D, B, words(*range(10, 18)), C, words(*range(10, 17), 35), A, D]
+    ref, _ = decide(texts)
+    for blocks in ([1] * 8, [3, 5], [2, 2, 2, 2], [7, 1]):
+        d, _ = decide(texts, blocks=blocks)
+        assert d == ref, blocks
+
+
+def test_kept_embeddings_live_in_files_in_the_work_dir(tmp_path):
+    with KeepFirst(len(WORDS), 0.85, 4, work_dir=str(tmp_path)) as index:
+        index.decide(bow([A, B, D]))  # A and D are kept
+        files = {p.name: p.stat().st_size for p in tmp_path.glob("dedup-*/*")}
+        assert files == {"pooled.f32": 2 * 40 * 4, "tokens.f32": (8 + 8) * (40 + 1) * 4}  # per token: weight, D
+        # what was spilled reads back as it was written
+        tok = np.empty((8, 40), np.float32)
+        w = np.empty(8, np.float32)
+        index._tokens.read_into(index._start[1], w, tok)
+        np.testing.assert_array_equal(tok, bow([D]).tokens)
+        np.testing.assert_array_equal(w, bow([D]).weights)
+    assert not list(tmp_path.iterdir())  # closed: deleted
 
 
 def test_config_ranges():
@@ -59,57 +163,156 @@ def test_config_ranges():
         DedupConfig(threshold=0.0)
     with pytest.raises(ValueError, match="candidates"):
         DedupConfig(candidates=-1)
+    with pytest.raises(ValueError, match="workers"):
+        DedupConfig(workers=0)
+
+
+# --- the real encoder ----------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def encoder():
+    enc = dd.Encoder(DedupConfig())
+    yield enc
+    enc.close()
+
+
+PLANTED = [  # (text, index of the earlier text it nearly copies, or None)
+    ("A steel knife, a polished fork and a pristine ceramic plate on a wooden table.", None),
+    ("A red plastic mug and a pair of scissors lie on a marble countertop under warm light.", None),
+    ("A steel knife, a polished fork and a pristine porcelain plate on a wooden table.", 0),
+    ("Three tennis balls roll across a green felt billiard table in a dim basement.", None),
+    ("A red plastic mug and a pair of scissors lie on a marble countertop under bright light.", 1),
+    ("A yellow sponge next to a chrome faucet, seen from above on a kitchen sink.", None),
+    ("Three tennis balls roll across a green felt billiard table in a dark basement.", 3),
+    ("An old leather wallet and a set of brass keys rest on a cluttered office desk.", None),
+    ("A steel knife, a polished fork and a pristine ceramic plate on a wooden table.", 0),
+    ("A screwdriver, a hammer and a tape measure are laid out on a workshop bench.", None),
+    ("An old leather wallet and a set of brass keys sit on a cluttered office desk.", 7),
+    ("A glass of water stands beside a folded newspaper on a garden patio table.", None),
+]
 
 
 @pytest.mark.slow
-def test_real_bertscore_minilm_on_planted_near_duplicates():
-    from stages.dedup import BertScore
+def test_planted_near_duplicates_are_found_and_distinct_scenes_kept(encoder):
+    texts = [t for t, _ in PLANTED]
+    found = find_duplicates(texts, encoder=encoder)
+    assert {i: j for i, (j, _) in found.items()} == {i: j for i, (_, j) in enumerate(PLANTED) if j is not None}
+    assert found[8][1] == pytest.approx(1.0, abs=1e-6)  # the exact copy
+    assert all(0.85 < f < 1.0 for i, (_, f) in found.items() if i != 8)
 
-    bert = BertScore(DedupConfig())
+
+COLOURS = ["red", "blue", "green", "black", "white", "yellow", "grey", "brown"]
+MATERIALS = ["plastic", "steel", "wooden", "glass", "ceramic", "rubber", "paper", "leather"]
+OBJECTS = ["mug", "knife", "bowl", "spoon", "stapler", "bottle", "brush", "hammer", "wallet", "lamp",
+           "scissors", "plate", "sponge", "remote", "notebook", "kettle"]
+PLACES = ["on a kitchen counter", "on an office desk", "on a tiled floor", "on a workbench",
+          "on a picnic table", "in a sink"]
+
+
+def _scene_texts(n: int) -> list[str]:
+    """n scene-like sentences from small word lists; every fifth one is the scene four back with every
+    m-th word (m = 3..9) replaced, so some copies score above 0.85 and some below."""
+    rng = np.random.default_rng(11)
+    texts = []
+    for i in range(n):
+        if i % 5 == 4:
+            w = texts[i - 4].split()
+            m = 3 + (i // 5) % 7
+            texts.append(" ".join("item" if j % m == m - 1 else x for j, x in enumerate(w)))
+            continue
+        objs = [f"a {rng.choice(COLOURS)} {rng.choice(MATERIALS)} {o}" for o in rng.choice(OBJECTS, 3, replace=False)]
+        texts.append(f"{objs[0].capitalize()}, {objs[1]} and {objs[2]} lie {rng.choice(PLACES)}.")
+    return texts
+
+
+@pytest.mark.slow
+def test_find_duplicates_agrees_with_all_pairs_bert_score(encoder):
+    """The reference: keep-first over EVERY earlier kept scene, F1 from bert_score's own BERTScorer.score."""
+    texts = _scene_texts(50) + [t for t, _ in PLANTED[:3]]
+    n = len(texts)
+    ii, jj = np.tril_indices(n, -1)
+    _, _, f = encoder.scorer.score([texts[i] for i in ii], [texts[j] for j in jj], batch_size=256)
+    F = np.zeros((n, n))
+    F[ii, jj] = f.numpy()
+    assert np.abs(F[ii, jj] - 0.85).min() > 1e-4  # no pair so close to the threshold that 1e-6 could flip it
+    ref, kept = {}, [0]
+    for i in range(1, n):
+        b = kept[int(np.argmax(F[i, kept]))]
+        if F[i, b] > 0.85:
+            ref[i] = (b, F[i, b])
+        else:
+            kept.append(i)
+    assert 5 <= len(ref) <= 15  # the test means something: drops, and edited copies that stay
+    for candidates in (0, 4):  # all earlier kept scenes; the 4 nearest
+        got = find_duplicates(texts, candidates=candidates, encoder=encoder, block_size=16)
+        assert {i: j for i, (j, _) in got.items()} == {i: j for i, (j, _) in ref.items()}
+        np.testing.assert_allclose([got[i][1] for i in ref], [ref[i][1] for i in ref], atol=1e-5)
+
+
+@pytest.mark.slow
+def test_encodings_do_not_depend_on_the_batch_and_runs_repeat(encoder):
+    texts = _scene_texts(20)
+    whole = encoder.encode(texts)
+    part = encoder.encode(texts[7:12][::-1])
+    for j, i in enumerate(range(11, 6, -1)):  # bit for bit, whoever shares the batch
+        assert np.array_equal(part.sentence(j)[0], whole.sentence(i)[0])
+        assert np.array_equal(part.pooled[j], whole.pooled[i])
+    first = find_duplicates(texts, 0.7, encoder=encoder)
+    assert first and find_duplicates(texts, 0.7, encoder=encoder) == first
+    assert find_duplicates(texts, 0.7, encoder=encoder, block_size=3) == first
+    pool = dd.Encoder(DedupConfig(workers=2))
+    try:
+        assert find_duplicates(texts, 0.7, encoder=pool, block_size=8) == first  # worker processes: same bits
+    finally:
+        pool.close()
+
+
+@pytest.mark.slow
+def test_bertscore_f1_is_the_librarys(encoder):
     a = "A steel knife, a polished fork and a pristine ceramic plate on a wooden table."
     near = "A steel knife, a polished fork and a pristine porcelain plate on a wooden table."
     other = "A red plastic mug and a pair of scissors lie on a marble countertop under warm light."
-    f = bert([a, a, a], [a, near, other])
-    assert f[0] == pytest.approx(1.0, abs=1e-5)
-    assert f[1] > 0.85  # DESIGN.md: a near-duplicate pair scores about 0.96
-    assert f[2] < 0.6
-    # the cached, one-sentence-at-a-time scores are the library's own BERTScorer.score F1
-    _, _, lib = bert.scorer.score([a, a, a, near], [a, near, other, other])
-    np.testing.assert_allclose(bert([a, a, a, near], [a, near, other, other]), lib.numpy(), atol=1e-5)
-
-    def score(scene, refs):
-        return bert([scene[1]] * len(refs), [t for _, t in refs])
-
-    d = deduplicate([("a", a), ("b", near), ("c", other)], [], score, 0.85)
-    assert [x.kept for x in d] == [True, False, True]
-    assert d[1].nearest_id == "a" and d[1].score == pytest.approx(f[1])
+    texts = [a, near, other, ""]
+    enc = encoder.encode(texts)
+    pairs = [(0, 0), (0, 1), (0, 2), (1, 2), (2, 1)]
+    ours = [bertscore_f1(*enc.sentence(x), *enc.sentence(y), np.array([0]))[0] for x, y in pairs]
+    _, _, lib = encoder.scorer.score([texts[x] for x, _ in pairs], [texts[y] for _, y in pairs])
+    np.testing.assert_allclose(ours, lib.numpy(), atol=1e-5)
+    assert ours[1] > 0.85 and ours[2] < 0.6 and ours[3] == pytest.approx(ours[4], abs=1e-6)  # symmetric
+    # an empty text (only CLS and SEP: no weight) scores 0, as bert_score sets it (whose own tokenising
+    # of "" fails under transformers 5)
+    assert bertscore_f1(*enc.sentence(3), *enc.sentence(0), np.array([0]))[0] == 0.0
 
 
 @pytest.mark.slow
-def test_idf_weighting_reads_every_scene_first(tmp_path):
+def test_stage_matches_find_duplicates_and_resumes_to_the_same_bytes(tmp_path, encoder):
     from pipeline.config import RunParams
     from pipeline.runner import run_stage
+    from pipeline.store import ChunkStore
     from stages.dedup import DedupStage
     from stages.scenes import ScenesConfig, ScenesStage
 
-    run = RunParams(seed=2, chunk_size=4)
-    run_stage(ScenesStage(ScenesConfig(num_scenes=8), run), tmp_path, progress=False)
-    stage = DedupStage(DedupConfig(idf=True), run)
-    s = run_stage(stage, tmp_path, progress=False)
-    assert s.n_in == 8 and len(stage._idf_sents) == 8
-    assert stage.bert.scorer.idf and len(stage.bert.idf_dict) > 10  # weights over the corpus' word pieces
+    run = RunParams(seed=4, chunk_size=4)
+    run_stage(ScenesStage(ScenesConfig(num_scenes=24), run), tmp_path, progress=False)
+    config = DedupConfig(threshold=0.5, candidates=3)  # template scenes rarely reach 0.85: lower it
+    s = run_stage(DedupStage(config, run), tmp_path, progress=False)
+    store = ChunkStore(tmp_path / "dedup")
+    up = ChunkStore(tmp_path / "scenes")
+    scenes = [r for k in up.chunks() for r in up.read(k).to_pylist()]
+    found = find_duplicates([r["description"] for r in scenes], 0.5, candidates=3, encoder=encoder, block_size=4)
+    assert s.n_rejected == len(found) > 0
+    rejects = [r for k in store.chunks() for r in store.read_rejects(k).to_pylist()]
+    want = {scenes[i]["id"]: scenes[j]["id"] for i, (j, _) in found.items()}
+    assert {r["id"]: r["detail"].split()[-1] for r in rejects} == want  # "... against kept scene <id>"
+    assert all(r["reason"] == "near_duplicate" for r in rejects)
+    kept = [r for k in store.chunks() for r in store.read(k).to_pylist()]
+    assert kept[0]["nearest_id"] is None and all(0 <= r["nearest_score"] <= 0.5 for r in kept[1:])
 
+    def tree():
+        return {p.name: p.read_bytes() for p in sorted((tmp_path / "dedup").iterdir())}
 
-@pytest.mark.slow
-def test_scoring_leaves_cached_encodings_untouched():
-    """bert_score's greedy matching divides its idf and embedding arguments in place; scoring must not
-    change the cached encodings, or a scene's F1 would depend on how often it was used before."""
-    from stages.dedup import BertScore, DedupConfig
-
-    b = BertScore(DedupConfig())
-    a, c = b.encode("A steel knife and a red mug on a wooden table."), b.encode("A fork lies on a marble counter.")
-    before = [t.clone() for t in (a.embedding, a.idf, c.embedding, c.idf)]
-    first = b.f1(a, c)
-    assert [b.f1(a, c) for _ in range(5)] == [first] * 5
-    for t, u in zip(before, (a.embedding, a.idf, c.embedding, c.idf)):
-        assert torch.equal(t, u)
+    before = tree()
+    for k in (3, 4, 5):
+        os.remove(store.manifest_path(k))  # chunks 3.. lost: a new process re-encodes chunks 0-2's kept scenes
+    s = run_stage(DedupStage(config, run), tmp_path, progress=False)
+    assert s.computed_in == 12 and s.chunks_skipped == 3
+    assert tree() == before
