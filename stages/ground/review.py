@@ -4,7 +4,7 @@ Rules (each a reject reason with its threshold in ``ground.review``; the report 
 
 - ``blank_image`` (the sample): the image's grey-level standard deviation is below ``min_image_std``, or
   a share above ``max_uniform_share`` of its pixels lies within ``uniform_tolerance`` grey levels of the
-  median: a near-blank or near-uniform generation;
+  (lower) median: a near-blank or near-uniform generation;
 - ``objects_missing`` (the sample): grounding found fewer than ``min_found_share`` of the objects the
   description names (0 turns the rule off);
 - ``implausible_size`` (one object): a catalog object whose mask's long side (of its minimum-area
@@ -63,11 +63,14 @@ def grey(image: np.ndarray) -> np.ndarray:
 
 def blank_image(image: np.ndarray, p: ReviewParams) -> str | None:
     """Why the image is near-blank or near-uniform, or None."""
-    g = grey(image).astype(np.float64)
-    std = float(g.std())
+    g = grey(image)
+    std = float(cv2.meanStdDev(g)[1][0, 0])
     if std < p.min_image_std:
         return f"grey-level std {std:.2f} < {p.min_image_std}"
-    share = float((np.abs(g - np.median(g)) <= p.uniform_tolerance).mean())
+    hist = cv2.calcHist([g], [0], None, [256], [0, 256]).ravel()
+    median = int(np.searchsorted(np.cumsum(hist), g.size / 2))  # the lower median grey level
+    lo, hi = max(0, median - p.uniform_tolerance), min(255, median + p.uniform_tolerance)
+    share = float(hist[lo:hi + 1].sum() / g.size)
     if share > p.max_uniform_share:
         return f"{share:.3f} of the pixels within {p.uniform_tolerance} grey levels of the median > {p.max_uniform_share}"
     return None
@@ -81,10 +84,9 @@ def objects_missing(named: int, found: int, p: ReviewParams) -> str | None:
 
 def long_side(mask: np.ndarray) -> float:
     """The long side of the mask's minimum-area rectangle (pixels; 0 for an empty mask)."""
-    ys, xs = np.nonzero(mask)
-    if len(xs) == 0:
+    pts = cv2.findNonZero(mask.astype(np.uint8))
+    if pts is None:
         return 0.0
-    pts = np.stack([xs, ys], axis=1).astype(np.float32)
     (_, _), (w, h), _ = cv2.minAreaRect(pts)
     return float(max(w, h)) + 1.0  # pixel centres -> pixel edges
 
