@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from stages.render import DepthModelParams
-from stages.render.hub import folder_revision, local_folder, placement
+from stages.render.hub import folder_revision, model_source, placement
 
 __all__ = ["KEY", "DepthEstimator", "relative_to_mm"]
 
@@ -64,11 +64,7 @@ class DepthEstimator:
         import transformers
         from huggingface_hub import hf_hub_download
 
-        if not params.model:
-            raise ValueError(f"{KEY}.model: give a local model folder or a hub model id")
-        folder = local_folder(params.model, f"{KEY}.model")
-        if folder is not None and params.revision:
-            raise ValueError(f"{KEY}.revision: only for hub model ids; {params.model} is a local folder")
+        folder = model_source(params.model, params.revision, KEY)
         self.device, self.dtype = placement(params.device, params.dtype, KEY)
         if folder is None:
             try:  # the snapshot's commit first, so the weights loaded below are that commit's

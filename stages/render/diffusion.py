@@ -47,7 +47,7 @@ import numpy as np
 
 from pipeline.runner import Reject
 from stages.render import DiffusersParams, Frame
-from stages.render.hub import folder_revision, local_folder, placement
+from stages.render.hub import folder_revision, model_source, placement
 
 __all__ = ["KEY", "DiffusersRenderer", "fit_prompt", "fit_to_size", "sample_seed", "scheduler_class", "to_uint8"]
 
@@ -132,11 +132,7 @@ class DiffusersRenderer:
         import diffusers
         import torch
 
-        if not params.model:
-            raise ValueError(f"{KEY}.model: give a local pipeline folder or a hub model id")
-        folder = local_folder(params.model, f"{KEY}.model")
-        if folder is not None and params.revision:
-            raise ValueError(f"{KEY}.revision: only for hub model ids; {params.model} is a local folder")
+        folder = model_source(params.model, params.revision, KEY)
         self.device, self.dtype = placement(params.device, params.dtype, KEY)
         if folder is None:
             try:

@@ -25,7 +25,7 @@ from pipeline.checks import looks_like_path
 from pipeline.devices import DEVICES, DTYPES, placement, valid_device
 
 __all__ = ["WEIGHT_SUFFIXES", "DEVICES", "DTYPES", "valid_device", "local_folder", "folder_revision", "content_hash",
-           "placement"]
+           "placement", "model_source"]
 
 WEIGHT_SUFFIXES = frozenset({".json", ".safetensors", ".bin", ".txt", ".model", ".pt", ".pth", ".ckpt"})
 _COMMIT = re.compile(r"^[0-9a-f]{40}$")
@@ -41,6 +41,17 @@ def local_folder(model: str, key: str) -> Path | None:
     if looks_like_path(model) or path.exists():
         raise ValueError(f"{key}: {model} is not a folder (give a local model folder or a hub model id)")
     return None
+
+
+def model_source(model: str | None, revision: str | None, key: str) -> Path | None:
+    """The local folder the ``key`` section's ``model`` names, or None for a hub id; ValueError (naming
+    the keys) when no model is given, or a ``revision`` is given for a local folder."""
+    if not model:
+        raise ValueError(f"{key}.model: give a local model folder or a hub model id")
+    folder = local_folder(model, f"{key}.model")
+    if folder is not None and revision:
+        raise ValueError(f"{key}.revision: only for hub model ids; {model} is a local folder")
+    return folder
 
 
 def content_hash(folder: Path) -> str:
