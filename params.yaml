@@ -198,6 +198,10 @@ evaluate:               # base-to-new grasp success, target given (python -m pip
 report:
   metrics: metrics.json
   timings: timings.json
+  plots_dir: report     # PNG plots + a CSV of the plotted values each (dvc plots show), and preview.png
+  preview: 16           # samples of the shards (shard.out_dir) in report/preview.png; 0 = no preview
+  preview_seed: 0       # which samples: drawn with this seed from the sorted ids
+  top_n: 20             # names per vocabulary bar chart (object_names, part_names); at most 25
 
 train_grasp:            # python -m pipeline train-grasp; the shipped net: models/graspnet/train-data.yaml
   shards: shards
@@ -211,3 +215,16 @@ train_grasp:            # python -m pipeline train-grasp; the shipped net: model
   threads: 2
   val_fraction: 0.1
   part_targets: 0.5
+
+executor:               # where chunks are computed (pipeline/executors.py); the bytes written never depend on it
+  backend: local        # local: worker processes on this machine | ray: a Ray instance or cluster
+  workers: 0            # local: worker processes, 0 = every core; 1 = in the stage's own process. ray: CPUs of a local start
+  ray:
+    address: null       # null: start Ray on this machine; "auto": join the cluster this node belongs to
+    num_cpus: 1.0       # per task / actor
+    num_gpus: 0.0       # per model actor (grasp net, segmenters, text-to-image, LLM); 0.5 = two actors a GPU
+    actors_per_node: 0  # model actors per node; 0 = as many as its GPUs / num_gpus (or CPUs / num_cpus) allow
+    max_in_flight: 0    # chunks queued per actor (0 = 2) or for all tasks (0 = 2 per CPU)
+    object_store_mb: null # local start only: Ray's object store (null = Ray's default)
+    include_dashboard: false
+  stages: {}            # per-stage overrides, e.g. {ground: {num_gpus: 1}, render: {workers: 1}}

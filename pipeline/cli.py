@@ -7,6 +7,7 @@
     convert-weights IN OUT [--trust-pickle] [--spec JSON]     grasp-net checkpoint -> safetensors with its NetSpec
     train-grasp [--shards DIR] [--out FILE] [--steps N]       train the grasp net on the base split (train_grasp)
     eval-grasps [--weights FILE ...] [--shards DIR]           base / new / H success, target given, + baselines
+    preview --out FILE [--n N] [--shards DIR] [--split S]     contact sheet of N seeded shard samples (PNG)
 
 A run with ``--limit`` or ``--ids`` is a debug run: it reads the previous stage's full output and writes
 to ``data/_debug/<stage>/`` (or ``--out``), leaving the DVC-tracked outputs alone.
@@ -22,6 +23,7 @@ from pathlib import Path
 from pipeline.config import ConfigError, check_sections, load_params
 from pipeline.runner import AccountingError, MissingInputError, Selection, make_stage, run_stage
 from pipeline.store import write_json
+from schemas import SchemaVersionError
 
 
 def _threads() -> None:
@@ -60,6 +62,10 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--data", default="data", help="data directory (default: data)")
     r.add_argument("--out", help="output directory (default: data/<stage>, or data/_debug/<stage> for debug runs)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.add_argument("--executor", choices=("local", "ray"), help="override executor.backend")
+    r.add_argument("--workers", type=int, help="override executor.workers (0 = every core, 1 = no pool)")
+    r.add_argument("--wait", action="store_true",
+                   help="if another run is using the data directory, wait for it (default: stop with a message)")
     e = sub.add_parser("export", help="write the shards in a training repository's layout")
     e.add_argument("format", choices=("grasp-anything", "grasp-anything-pp", "jacquard"))
     e.add_argument("--out", required=True, help="output directory")
@@ -89,7 +95,25 @@ def _parser() -> argparse.ArgumentParser:
                    help="teacher densities, the first the headline (default: evaluate.teacher_per_part)")
     v.add_argument("--json", help="also write the result to this JSON file")
     v.add_argument("--no-progress", action="store_true", help="no progress bar")
+    pv = sub.add_parser("preview", help="draw seeded shard samples (masks, positive grasps, instructions) as a PNG grid")
+    pv.add_argument("--n", type=int, default=16, help="samples (default: 16)")
+    pv.add_argument("--out", required=True, help="PNG file to write")
+    pv.add_argument("--shards", help="shard directory (default: shard.out_dir from params)")
+    pv.add_argument("--split", choices=["base", "new"], help="only this split (default: both)")
+    pv.add_argument("--seed", type=int, default=0, help="seed of the sample choice (default: 0)")
     return p
+
+
+def _executor(params: dict, args: argparse.Namespace | None = None, source: str = "params"):
+    """``executor:`` of the params with the command line's overrides (pipeline/executors.py)."""
+    from pipeline.executors import build_executor_params
+
+    data = dict(params.get("executor") or {})
+    if args is not None and getattr(args, "executor", None):
+        data["backend"] = args.executor
+    if args is not None and getattr(args, "workers", None) is not None:
+        data["workers"] = args.workers
+    return build_executor_params(data, getattr(args, "params", source))
 
 
 def _section(params: dict, name: str, cls, source: str, overrides: dict | None = None):
@@ -148,6 +172,21 @@ def _eval_grasps(args: argparse.Namespace, params: dict) -> int:
     return 0
 
 
+def _preview(args: argparse.Namespace, params: dict) -> int:
+    from pipeline.preview import write_preview
+
+    if args.n < 1:
+        raise ConfigError(f"--n must be >= 1, got {args.n}")
+    shards = Path(args.shards or (params.get("shard") or {}).get("out_dir", "shards"))
+    try:
+        ids = write_preview(shards, Path(args.out), args.n, split=args.split, seed=args.seed)
+    except (FileNotFoundError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    print(f"preview: {len(ids)} samples of {shards} -> {args.out}")
+    return 0
+
+
 def _convert_weights(args: argparse.Namespace) -> int:
     from stages.grasp.weights import WeightsError, convert_weights, spec_from_json
 
@@ -178,20 +217,29 @@ def main(argv: list[str] | None = None) -> int:
             _cross_check({name: make_stage(get_stage(name), params, source=args.params).config for name in ORDER},
                          args.params)
             _section(params, "train_grasp", TrainConfig, args.params)
+            _executor(params, None, args.params)
             print(f"{args.params}: ok")
             return 0
         if args.command == "train-grasp":
             return _train_grasp(args, params)
         if args.command == "eval-grasps":
             return _eval_grasps(args, params)
+        if args.command == "preview":
+            return _preview(args, params)
         if args.command == "export":
             from pipeline.export import export
 
             shards = Path(args.shards or (params.get("shard") or {}).get("out_dir", "shards"))
-            if not any(shards.glob("*-of-*.parquet")):
-                print(f"error: no shards in {shards} (run the pipeline first: make repro)", file=sys.stderr)
+            from pipeline.shards import shard_files
+
+            try:
+                if not shard_files(shards):
+                    print(f"error: no shards in {shards} (run the pipeline first: make repro)", file=sys.stderr)
+                    return 1
+                counts = export(shards, Path(args.out), args.format, args.split)
+            except SchemaVersionError as exc:
+                print(f"error: {exc}", file=sys.stderr)
                 return 1
-            counts = export(shards, Path(args.out), args.format, args.split)
             print(f"export {args.format}: " + ", ".join(f"{n} {k}" for k, n in sorted(counts.items())) + f" -> {args.out}")
             return 0
         if args.command == "stages":
@@ -203,6 +251,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.limit is not None and args.limit < 1:
             raise ConfigError(f"--limit must be >= 1, got {args.limit}")
         stage = make_stage(get_stage(args.stage), params, backend=args.backend, source=args.params)
+        executor = _executor(params, args)
         configs = {name: (stage.config if name == args.stage else make_stage(get_stage(name), params, source=args.params).config)
                    for name in ORDER}
         _cross_check(configs, args.params)
@@ -211,21 +260,34 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     _threads()
     selection = Selection(args.limit, frozenset(args.ids.split(",")) if args.ids else None)
+    from pipeline.locks import WorkspaceBusy, workspace_lock
+
     try:
-        if getattr(stage, "sink", False):
-            summary = stage.run_sink(Path(args.data), Path(args.out) if args.out else None, selection,
-                                     progress=not args.no_progress)
-            if not selection.active:
-                write_json({"stage": stage.name, "seconds": round(summary.seconds, 3), "computed_in": summary.computed_in},
-                           Path(args.data) / "_logs" / f"{stage.name}.json")
-        else:
-            summary = run_stage(stage, Path(args.data), Path(args.out) if args.out else None, selection,
-                                progress=not args.no_progress, log=lambda m: print(m, file=sys.stderr))
-    except (MissingInputError, FileNotFoundError) as exc:
+        with workspace_lock(Path(args.data), f"python -m pipeline run {args.stage}", wait=args.wait):
+            if getattr(stage, "sink", False):
+                summary = stage.run_sink(Path(args.data), Path(args.out) if args.out else None, selection,
+                                         progress=not args.no_progress)
+                if not selection.active:
+                    write_json({"stage": stage.name, "seconds": round(summary.seconds, 3),
+                                "computed_in": summary.computed_in}, Path(args.data) / "_logs" / f"{stage.name}.json")
+            else:
+                summary = run_stage(stage, Path(args.data), Path(args.out) if args.out else None, selection,
+                                    progress=not args.no_progress, log=lambda m: print(m, file=sys.stderr),
+                                    executor=executor)
+    except WorkspaceBusy as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 4
+    except (MissingInputError, FileNotFoundError, SchemaVersionError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     except AccountingError as exc:
         print(f"accounting error (a bug in the stage): {exc}", file=sys.stderr)
         return 3
+    except ValueError as exc:  # a grasp-net checkpoint that does not fit its net: say so, no traceback
+        weights = sys.modules.get("stages.grasp.weights")
+        if weights is None or not isinstance(exc, weights.WeightsError):
+            raise
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     print(summary.line())
     return 0

@@ -36,28 +36,20 @@ from __future__ import annotations
 
 import pickle
 from collections import Counter
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from pathlib import Path
 
 import cv2
 import numpy as np
-import pyarrow.parquet as pq
 
 from pipeline.images import decode_image, encode_jpeg, encode_png
 from pipeline.masks import decode_mask
+from pipeline.shards import shard_rows
 from pipeline.images import decode_depth_png, encode_depth_png
 
 FORMATS = ("grasp-anything", "grasp-anything-pp", "jacquard")
 EXPORT_SIZE = 416
 PICKLE_PROTOCOL = 4
-
-
-def shard_rows(shards: Path, splits: Iterable[str] = ("base", "new")) -> Iterator[dict]:
-    """Rows of every shard file of the given splits, in file order."""
-    for split in splits:
-        files = sorted(Path(shards).glob(f"{split}-*-of-*.parquet"))
-        for f in files:
-            yield from pq.read_table(f).to_pylist()
 
 
 def grasp_rows(grasps: list[dict], scale: float) -> np.ndarray:

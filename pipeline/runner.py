@@ -22,7 +22,7 @@ from __future__ import annotations
 import collections
 import sys
 import time
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
@@ -31,6 +31,7 @@ import pyarrow as pa
 
 from pipeline import ids as ids_mod
 from pipeline.config import ConfigError, RunParams, build, to_dict
+from pipeline.executors import ChunkTask, ExecutorParams, SerialExecutor, executor_for
 from pipeline.registry import Registry
 from pipeline.store import ChunkStore, code_version, fingerprint, write_json
 import schemas
@@ -96,6 +97,7 @@ class Stage:
     media_columns: ClassVar[tuple[str, ...]] = ()
     code: ClassVar[tuple[str, ...]] = ()
     backends: ClassVar[Registry | None] = None
+    model_backends: ClassVar[frozenset[str]] = frozenset()  # backends that load a model (Ray runs them as actors)
 
     def __init__(self, config: Any, run: RunParams, sections: dict[str, Any] | None = None):
         self.config = config
@@ -129,6 +131,11 @@ class Stage:
     @property
     def backend_name(self) -> str | None:
         return getattr(self.config, "backend", None)
+
+    @property
+    def uses_model(self) -> bool:
+        """Whether computing a chunk needs a loaded model (the Ray executor then keeps it in actors)."""
+        return self.backend_name in self.model_backends
 
     def identity(self) -> dict[str, Any]:
         """What besides the inputs decides this stage's output: code, config, the globals it reads."""
@@ -239,8 +246,10 @@ def run_stage(
     selection: Selection | None = None,
     progress: bool = True,
     log: Callable[[str], None] | None = None,
+    executor: ExecutorParams | None = None,
 ) -> RunSummary:
-    """Run ``stage`` over every chunk of its input, resuming from finished chunks."""
+    """Run ``stage`` over every chunk of its input, resuming from finished chunks. ``executor`` says where
+    the chunks are computed (None: here, one after another); the bytes written do not depend on it."""
     selection = selection or Selection()
     data_dir = Path(data_dir)
     if out_dir is None:
@@ -271,11 +280,14 @@ def run_stage(
                 f"(python -m pipeline run {stage.upstream}, or dvc repro -s {stage.upstream}){hint}"
             )
         for k in chunks:
-            fps = {stage.upstream: up.manifest(k)["fingerprint"]}
+            m = up.manifest(k)
+            schemas.check_version(m.get("schema_version"), f"{stage.name}: its input {up.root} chunk {k}")
+            fps = {stage.upstream: m["fingerprint"]}
             for other in stage.reads:
                 m = ChunkStore(data_dir / other).manifest(k)
                 if m is None:
                     raise MissingInputError(f"{stage.name}: chunk {k} of '{other}' is missing in {data_dir / other}")
+                schemas.check_version(m.get("schema_version"), f"{stage.name}: its input {data_dir / other} chunk {k}")
                 fps[other] = m["fingerprint"]
             inputs.append((k, (lambda k=k: up.read(k).to_pylist()), fps))
 
@@ -298,8 +310,11 @@ def run_stage(
     elif progress:
         total = sum(len(load()) for _, load, _ in inputs)
     bar = progress_bar(total, stage.name, enabled=progress)
+
+    # --- the plan: which chunks are up to date, which to compute (and with which fingerprint) -------------
     prev_fp = None
     done: list[int] = []
+    tasks: list[ChunkTask] = []
     for k, load, in_fp in inputs:
         if remaining is not None and remaining <= 0:
             break
@@ -315,39 +330,24 @@ def run_stage(
                 remaining -= m["n_in"]
             bar.update(m["n_in"])
             continue
-        rows = load()
-        if selection.ids is not None:
-            rows = [r for r in rows if r["id"] in selection.ids]
-        if remaining is not None:
-            rows = rows[:remaining]
-            remaining -= len(rows)
-        stage.ensure_setup()
-        ctx = ChunkContext(stage.name, k, stage.run, uses_seed="seed" in stage.globals_read)
-        for other in stage.reads:
-            ctx.lookups[other] = {r["id"]: r for r in ChunkStore(data_dir / other).read(k).to_pylist()}
-        if stage.chained:
-            ctx.earlier = [j for j in done if j < k]
-            ctx.read_own = lambda j: store.read(j).to_pylist()
-        outs, rejects = _collect(stage, rows, ctx)
-        manifest = {
-            "stage": stage.name,
-            "chunk": k,
-            "fingerprint": fp,
-            "n_in": len(rows),
-            "n_out": len(outs),
-            "n_rejected": sum(1 for r in rejects if r.item is None),
-            "reasons": dict(sorted(collections.Counter(r.reason for r in rejects if r.item is None).items())),
-            "item_reasons": dict(sorted(collections.Counter(r.reason for r in rejects if r.item is not None).items())),
-        }
-        out_table = _to_table(outs, stage.schema, stage.name)
-        rej_table = pa.Table.from_pylist(
-            [{"id": r.id, "stage": stage.name, "item": r.item, "reason": r.reason, "detail": r.detail} for r in rejects],
-            schema=schemas.REJECTS,
-        )
-        store.write(k, out_table, rej_table, manifest, media_columns=stage.media_columns)
-        summary.computed_in += len(rows)
+        rows = None
+        if stage.upstream is None or selection.active:
+            rows = load()
+            if selection.ids is not None:
+                rows = [r for r in rows if r["id"] in selection.ids]
+            if remaining is not None:
+                rows = rows[:remaining]
+                remaining -= len(rows)
+        tasks.append(ChunkTask(k, fp, rows, tuple(j for j in done if j < k) if stage.chained else ()))
+
+    # --- the computation: in this process, a local pool or Ray (pipeline/executors.py) -------------------
+    runner = SerialExecutor() if selection.active else executor_for(executor, stage, len(tasks))
+    if log and runner.name != "serial":
+        log(f"{stage.name}: {len(tasks)} chunks to compute on the {runner.name} executor")
+    for manifest in runner.map(stage, data_dir, out_dir, tasks):
+        summary.computed_in += manifest["n_in"]
         _add(summary, manifest)
-        bar.update(len(rows))
+        bar.update(manifest["n_in"])
     bar.close()
     removed = store.prune(done)
     if removed and log:
@@ -363,6 +363,45 @@ def run_stage(
             data_dir / "_logs" / f"{stage.name}.json",
         )
     return summary
+
+
+def load_chunk_rows(stage: Stage, data_dir: Path, k: int) -> list[dict]:
+    """The input rows of chunk ``k``: the upstream stage's outputs of that chunk."""
+    return ChunkStore(Path(data_dir) / stage.upstream).read(k).to_pylist()
+
+
+def compute_chunk(stage: Stage, data_dir: Path, out_dir: Path, k: int, fp: str, rows: list[dict],
+                  earlier: Sequence[int] = ()) -> dict:
+    """Compute chunk ``k`` of ``stage`` from ``rows`` and write it (outputs, rejects, then the manifest);
+    returns the manifest. The one place a chunk is made, whichever executor calls it."""
+    data_dir = Path(data_dir)
+    store = ChunkStore(Path(out_dir))
+    stage.ensure_setup()
+    ctx = ChunkContext(stage.name, k, stage.run, uses_seed="seed" in stage.globals_read)
+    for other in stage.reads:
+        ctx.lookups[other] = {r["id"]: r for r in ChunkStore(data_dir / other).read(k).to_pylist()}
+    if stage.chained:
+        ctx.earlier = list(earlier)
+        ctx.read_own = lambda j: store.read(j).to_pylist()
+    outs, rejects = _collect(stage, rows, ctx)
+    manifest = {
+        "stage": stage.name,
+        "chunk": k,
+        "fingerprint": fp,
+        "schema_version": schemas.SCHEMA_VERSION,
+        "n_in": len(rows),
+        "n_out": len(outs),
+        "n_rejected": sum(1 for r in rejects if r.item is None),
+        "reasons": dict(sorted(collections.Counter(r.reason for r in rejects if r.item is None).items())),
+        "item_reasons": dict(sorted(collections.Counter(r.reason for r in rejects if r.item is not None).items())),
+    }
+    out_table = _to_table(outs, stage.schema, stage.name)
+    rej_table = pa.Table.from_pylist(
+        [{"id": r.id, "stage": stage.name, "item": r.item, "reason": r.reason, "detail": r.detail} for r in rejects],
+        schema=schemas.REJECTS,
+    )
+    store.write(k, out_table, rej_table, manifest, media_columns=stage.media_columns)
+    return manifest
 
 
 def _collect(stage: Stage, rows: list[dict], ctx: ChunkContext) -> tuple[list[dict], list[Reject]]:

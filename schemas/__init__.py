@@ -15,6 +15,32 @@ from __future__ import annotations
 
 import pyarrow as pa
 
+# The version of these schemas, written into every shard's Parquet metadata (``VERSION_KEY``) and every
+# chunk manifest (``schema_version``). Bump it when a field changes meaning or shape, and say here what
+# changed; a reader of version N reads N and N-1 (a conversion goes in the reader) and refuses the rest,
+# naming both versions (:func:`check_version`).
+#   1: before versions were written (shards flat in ``shards/``).
+#   2: versions written; shards under ``shards/data/`` (the Hugging Face hub layout). Rows as in 1.
+SCHEMA_VERSION = 2
+VERSION_KEY = b"graspgen.schema_version"
+
+
+class SchemaVersionError(ValueError):
+    """Data written by a schema version this code cannot read."""
+
+
+def check_version(found: int | None, what: str, current: int = SCHEMA_VERSION) -> int:
+    """The version of ``what`` (None: written before versions were: 1) if this code reads it, else a
+    :class:`SchemaVersionError` that names both versions."""
+    version = 1 if found is None else int(found)
+    if version in (current, current - 1):
+        return version
+    newer = version > current
+    raise SchemaVersionError(
+        f"{what} was written with schema version {version}; this code reads versions {current - 1} and {current}"
+        + (" (update the code to read it)" if newer else " (regenerate it: rerun the stage that wrote it)"))
+
+
 STR = pa.string()
 I32 = pa.int32()
 I64 = pa.int64()

@@ -9,8 +9,9 @@ from __future__ import annotations
 import importlib
 
 ORDER = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard", "evaluate", "report")
-# params.yaml sections: one per stage, plus those of commands outside the DAG (train-grasp)
-PARAM_SECTIONS = ORDER + ("train_grasp",)
+# params.yaml sections: one per stage, those of commands outside the DAG (train-grasp), and where chunks are
+# computed (executor: pipeline/executors.py; no stage's output depends on it, so no stage lists it in dvc.yaml)
+PARAM_SECTIONS = ORDER + ("train_grasp", "executor")
 
 
 def get_stage(name: str):

@@ -42,7 +42,7 @@ def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config
     """Load the methods and score them on the shards (what the stage and ``eval-grasps`` both run)."""
     from itertools import islice
 
-    from pipeline.export import shard_rows
+    from pipeline.shards import shard_rows
     from pipeline.runner import progress_bar
     from stages.grasp import weights_path
     from stages.grasp.evaluation import evaluate, load_methods

@@ -1,8 +1,11 @@
 """Stage 8, shard: join every stage's output per sample and write the dataset.
 
-Output: ``shards/<split>-SSSSS-of-NNNNN.parquet`` (splits ``base`` and ``new``; schema ``schemas.SHARD``)
-and the dataset card ``shards/README.md``. Shards carry Hugging Face ``datasets`` feature metadata, so
-``datasets.load_dataset("parquet", data_dir="shards")`` decodes ``image`` and ``depth`` as Images (depth: a
+Output: ``shards/data/<split>-SSSSS-of-NNNNN.parquet`` (splits ``base`` and ``new``; schema
+``schemas.SHARD``) and the dataset card ``shards/README.md``: a dataset repository as the Hugging Face hub
+lays it out, so ``datasets.load_dataset("shards")`` (the card's ``configs``), ``load_dataset("parquet",
+data_dir="shards")`` (the file names) and a hub push all give the two splits (``pipeline/shards.py``
+finds and version-checks them for every reader). Shards carry Hugging Face ``datasets`` feature
+metadata, so ``datasets`` decodes ``image`` and ``depth`` as Images (depth: a
 16-bit PNG of uint16 millimetres, mode ``I;16``; null where the render backend gave none); pandas/pyarrow
 read them as plain Parquet. The image and depth columns are stored uncompressed (they are PNG already).
 A shard rolls over at ``shard.max_rows`` rows or ``shard.max_bytes`` bytes of row payload, whichever
@@ -28,12 +31,11 @@ import schemas
 from pipeline.config import require
 from pipeline.runner import (AccountingError, MissingInputError, Reject, RunSummary, Selection, Stage, debug_root,
                              progress_bar)
+from pipeline.shards import DATA_DIR, SHARD_RE, SPLITS
 from pipeline.store import ChunkStore, code_version, fingerprint, write_parquet
 
 SOURCES = ("split", "dedup", "render", "ground", "grasp", "filter")
 READ_COLUMNS = {"grasp": ["id", "backend", "model"]}  # the candidates themselves come scored from filter
-SHARD_RE = re.compile(r"^(?P<split>[a-z]+)-(?P<i>\d{5})-of-(?P<n>\d{5})\.parquet$")
-SPLITS = ("base", "new")
 MEDIA_COLUMNS = ("image", "depth")  # already-encoded PNGs: stored uncompressed
 
 
@@ -128,7 +130,8 @@ def hf_metadata() -> dict[bytes, bytes]:
     features = datasets.Features.from_arrow_schema(schemas.SHARD)
     features["image"] = datasets.Image()
     features["depth"] = datasets.Image()
-    return {b"huggingface": json.dumps({"info": {"features": features.to_dict()}}, sort_keys=True).encode()}
+    return {b"huggingface": json.dumps({"info": {"features": features.to_dict()}}, sort_keys=True).encode(),
+            schemas.VERSION_KEY: str(schemas.SCHEMA_VERSION).encode()}
 
 
 class ShardWriter:
@@ -195,11 +198,12 @@ class ShardStage(Stage):
             summary.seconds = time.perf_counter() - t0
             return summary
 
-        out.mkdir(parents=True, exist_ok=True)
-        for p in out.glob(".tmp-*"):
+        files_dir = out / DATA_DIR
+        files_dir.mkdir(parents=True, exist_ok=True)
+        for p in files_dir.glob(".tmp-*"):
             p.unlink()
         meta = hf_metadata()
-        writers = {s: ShardWriter(out, s, self.config, meta) for s in SPLITS}
+        writers = {s: ShardWriter(files_dir, s, self.config, meta) for s in SPLITS}
         rejects: list[Reject] = []
         n_in = 0
         remaining = selection.limit
@@ -236,12 +240,13 @@ class ShardStage(Stage):
             tmp = w.close()
             counts[s] = w.count
             for i, p in enumerate(tmp):
-                final = out / f"{s}-{i:05d}-of-{len(tmp):05d}.parquet"
+                final = files_dir / f"{s}-{i:05d}-of-{len(tmp):05d}.parquet"
                 os.replace(p, final)
-                files.append(final.name)
-        for p in out.iterdir():
-            if SHARD_RE.match(p.name) and p.name not in files:
-                p.unlink()  # shards of an earlier run with other counts
+                files.append(f"{DATA_DIR}/{final.name}")
+        for folder in (files_dir, out):  # shards of an earlier run with other counts, or in the old flat layout
+            for p in folder.iterdir():
+                if SHARD_RE.match(p.name) and str(p.relative_to(out)) not in files:
+                    p.unlink()
         sample_rejects = [r for r in rejects if r.item is None]
         n_out = sum(counts.values())
         if n_in != n_out + len(sample_rejects):
@@ -277,7 +282,7 @@ def _shard_field_docs() -> str:
 def write_card(path: Path, counts: dict[str, int], files: list[str], config: ShardConfig, seed: int,
                categories: list[dict], scene_backends: list[str] = ()) -> None:
     """The dataset card: YAML ``configs`` block, counts, how each field decodes, provenance, licence."""
-    data_files = "\n".join(f"  - split: {s}\n    path: \"{s}-*.parquet\"" for s in SPLITS if counts.get(s))
+    data_files = "\n".join(f"  - split: {s}\n    path: \"{DATA_DIR}/{s}-*.parquet\"" for s in SPLITS if counts.get(s))
     lines = [
         "---",
         f"license: {config.license}",
@@ -299,7 +304,7 @@ def write_card(path: Path, counts: dict[str, int], files: list[str], config: Sha
         "|---|---:|---|",
     ]
     for s in SPLITS:
-        fs = [f for f in files if f.startswith(f"{s}-")]
+        fs = [f for f in files if Path(f).name.startswith(f"{s}-")]
         lines.append(f"| {s} | {counts.get(s, 0)} | {', '.join(fs) or '-'} |")
     lines += [
         "",
@@ -334,9 +339,9 @@ def write_card(path: Path, counts: dict[str, int], files: list[str], config: Sha
         "```python",
         "import datasets",
         "ds = datasets.load_dataset(\"shards\")                       # splits base / new (this card's configs)",
-        "ds = datasets.load_dataset(\"parquet\", data_dir=\"shards\")   # all rows as one table with a split column",
+        "ds = datasets.load_dataset(\"parquet\", data_dir=\"shards\")   # the same splits, from the file names",
         "import pandas as pd",
-        "df = pd.read_parquet(\"shards/base-00000-of-00001.parquet\")",
+        "df = pd.read_parquet(\"shards/data\", filters=[(\"split\", \"=\", \"base\")])  # one table",
         "```",
         "",
         "## Depth",

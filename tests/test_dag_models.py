@@ -44,7 +44,7 @@ def test_dvc_repro_runs_the_dag_on_tiny_models_to_shards(tmp_path):
     metrics = json.loads((repo / "metrics.json").read_text())
     assert metrics["accounting"]["complete"] and metrics["accounting"]["scenes"] == 6
     assert metrics["accounting"]["in_shards"] >= 1
-    rows = [r for p in sorted((repo / "shards").glob("*.parquet")) for r in pq.read_table(p).to_pylist()]
+    rows = [r for p in sorted((repo / "shards" / "data").glob("*.parquet")) for r in pq.read_table(p).to_pylist()]
     assert len(rows) == metrics["accounting"]["in_shards"]
     for row in rows:
         prov = row["provenance"]

@@ -327,13 +327,14 @@ def shards(tmp_path):
     for row in _shard_rows(depth):
         w.add(row)
     (path,) = w.close()
-    path.rename(out / "base-00000-of-00001.parquet")
+    (out / "data").mkdir()
+    path.rename(out / "data" / "base-00000-of-00001.parquet")
     return out, depth
 
 
 def test_depth_reaches_the_shards_in_millimetres(shards):
     out, depth = shards
-    rows = pq.read_table(out / "base-00000-of-00001.parquet").to_pylist()
+    rows = pq.read_table(out / "data" / "base-00000-of-00001.parquet").to_pylist()
     assert rows[0]["depth"]["path"] == "s0_depth.png" and rows[1]["depth"] is None
     assert np.array_equal(decode_depth_png(rows[0]["depth"]["bytes"]), depth)
     raw = cv2.imdecode(np.frombuffer(rows[0]["depth"]["bytes"], np.uint8), cv2.IMREAD_UNCHANGED)
@@ -344,7 +345,7 @@ def test_datasets_decodes_depth_as_a_16_bit_image(shards, tmp_path):
     import datasets
 
     out, depth = shards
-    ds = datasets.load_dataset("parquet", data_dir=str(out), cache_dir=str(tmp_path / "hf"))["train"]
+    ds = datasets.load_dataset("parquet", data_dir=str(out), cache_dir=str(tmp_path / "hf"))["base"]  # the split from the file name (data/base-SSSSS-of-NNNNN)
     img = ds[0]["depth"]
     assert img.mode == "I;16" and np.array(img).dtype == np.uint16
     assert np.array_equal(np.array(img), depth.astype(np.uint16))

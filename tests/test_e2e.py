@@ -31,6 +31,7 @@ def _params(root: Path, num_scenes=16, chunk_size=4, seed=5) -> Path:
         f"shard:\n  out_dir: {root / 'shards'}\n  max_rows: 5\n"
         f"evaluate:\n  shards: {root / 'shards'}\n"
         f"report:\n  metrics: {root / 'metrics.json'}\n  timings: {root / 'timings.json'}\n"
+        f"  plots_dir: {root / 'report'}\n"
     )
     return p
 
@@ -59,7 +60,7 @@ def test_metrics_account_for_every_scene(run_a):
     assert acc["scenes"] == 16 and acc["complete"]
     assert acc["in_shards"] + acc["rejected"] == 16
     assert all(s["balanced"] for s in m["stages"].values())
-    rows = sum(pq.ParquetFile(p).metadata.num_rows for p in (run_a / "shards").glob("*.parquet"))
+    rows = sum(pq.ParquetFile(p).metadata.num_rows for p in (run_a / "shards" / "data").glob("*.parquet"))
     assert rows == acc["in_shards"] == sum(m["split"]["images"].values())
     assert m["torque"]["grasps"] > 0 and 0 < m["torque"]["positive_fraction"] <= 1
     # the review's rules all report, and none removes a procedural image
@@ -74,7 +75,8 @@ def test_shards_load_with_datasets_and_pandas(run_a):
     import pandas as pd
 
     shards = run_a / "shards"
-    files = sorted(p.name for p in shards.glob("*.parquet"))
+    files = sorted(p.name for p in (shards / "data").glob("*.parquet"))
+    assert not list(shards.glob("*.parquet"))  # the hub layout: data files under data/, the card beside
     assert all(f.split("-")[0] in ("base", "new") and f.endswith(".parquet") for f in files)
     # max_rows 5: several shards per split, named <split>-SSSSS-of-NNNNN
     n_base = len([f for f in files if f.startswith("base-")])
@@ -86,7 +88,7 @@ def test_shards_load_with_datasets_and_pandas(run_a):
     ex = by_card["base"][0]
     assert ex["image"].size == (416, 416) and ex["image"].mode == "RGB"
     assert ex["split"] == "base"
-    df = pd.read_parquet(shards / files[0])
+    df = pd.read_parquet(shards / "data" / files[0])
     assert {"id", "image", "objects", "grasps", "instructions", "provenance"} <= set(df.columns)
     card = (shards / "README.md").read_text()
     assert "configs:" in card and f"| base | {len(by_card['base'])} |" in card
@@ -100,7 +102,7 @@ def test_leakage_rule_and_category_table(run_a):
     counts = [c["objects"] for c in cats]
     assert counts == sorted(counts, reverse=True)
     seen = {}
-    for p in (run_a / "shards").glob("*.parquet"):
+    for p in (run_a / "shards" / "data").glob("*.parquet"):
         for row in pq.read_table(p, columns=["id", "split", "objects"]).to_pylist():
             assert row["id"] not in seen
             seen[row["id"]] = row["split"]
@@ -116,7 +118,7 @@ def test_stored_torque_matches_the_per_grasp_reference(run_a):
     from stages.filter import torque_surrogate_reference
 
     checked = 0
-    for p in sorted((run_a / "shards").glob("*.parquet"))[:2]:
+    for p in sorted((run_a / "shards" / "data").glob("*.parquet"))[:2]:
         for row in pq.read_table(p, columns=["objects", "grasps"]).to_pylist():
             masks = {(o["object_index"], q["part_index"]): decode_mask(q["mask"]) for o in row["objects"] for q in o["parts"]}
             for key, mask in masks.items():
@@ -223,7 +225,7 @@ def test_export_grasp_anything_reads_back_as_the_reference_loader_would(run_a, t
     seen = pickle.loads((out / "split" / "grasp-anything" / "seen.obj").read_bytes())
     unseen = pickle.loads((out / "split" / "grasp-anything" / "unseen.obj").read_bytes())
     assert seen and unseen and not set(seen) & set(unseen)
-    rows = {r["id"]: r for p in (run_a / "shards").glob("*.parquet") for r in pq.read_table(p).to_pylist()}
+    rows = {r["id"]: r for p in (run_a / "shards" / "data").glob("*.parquet") for r in pq.read_table(p).to_pylist()}
     files = sorted((out / "grasp_label_positive").glob("*.pt"))
     assert {f.stem for f in files} == set(seen) | set(unseen)
     for f in files:

@@ -110,10 +110,10 @@ class Dataset:
 
 def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter_config, progress=None) -> Dataset:
     """Teacher targets for the base split of ``shards``."""
-    from pipeline.export import shard_rows
+    from pipeline.shards import shard_files, shard_rows
 
     shards = Path(shards)
-    files = sorted(p.name for p in shards.glob("base-*-of-*.parquet"))
+    files = [str(p.relative_to(shards)) for p in shard_files(shards, ("base",))]
     if not files:
         raise FileNotFoundError(f"train-grasp: no base shards in {shards} (run the pipeline first: make repro)")
     ds = Dataset(files=files)

@@ -1,0 +1,190 @@
+"""Executors and the runner, measured side by side in one run (issue: scale).
+
+Prints, on an offline DAG of ``--scenes`` template scenes in chunks of ``--chunk``:
+- per-stage throughput (samples/s) of render, ground, grasp and filter in one process;
+- the runner's overhead: each of those stages through ``run_stage`` against the bare loop (the stage's
+  own ``process`` over the same chunks, outputs discarded), and a no-op stage's cost per sample;
+- ``local`` with 1 worker against a pool of every core, and ``local`` against ``ray``, on the same chunks,
+  with the outputs checked byte-identical;
+- shard read speed: pyarrow ``read_table`` against ``datasets`` (``load_dataset`` cold and warm, and
+  iterating rows with images decoded).
+
+    OMP_NUM_THREADS=1 .venv/bin/python bench/bench_executors.py [--scenes 256] [--chunk 16] [--no-ray]
+
+Every figure is wall time on this machine at the moment of the run; compare ratios, not absolute times.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import pyarrow as pa  # noqa: E402
+
+from pipeline.config import RunParams  # noqa: E402
+from pipeline.executors import ExecutorParams, RayParams, available_cores  # noqa: E402
+from pipeline.runner import ChunkContext, Selection, Stage, make_stage, run_stage  # noqa: E402
+from pipeline.store import ChunkStore  # noqa: E402
+from stages import get_stage  # noqa: E402
+
+STAGES = ("render", "ground", "grasp", "filter")
+
+
+def _tree(d: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
+
+
+def _params(n: int, chunk: int, out: Path) -> dict:
+    return {"seed": 11, "chunk_size": chunk, "scenes": {"num_scenes": n},
+            "shard": {"out_dir": str(out / "shards")}}
+
+
+def _timed(fn) -> tuple[float, object]:
+    t = time.perf_counter()
+    result = fn()
+    return time.perf_counter() - t, result
+
+
+def bare_loop(stage: Stage, data: Path) -> float:
+    """The stage's own ``process`` over every input chunk, nothing written: what the runner wraps."""
+    up = ChunkStore(data / stage.upstream)
+    t = time.perf_counter()
+    stage.ensure_setup()
+    for k in up.chunks():
+        rows = up.read(k).to_pylist()
+        ctx = ChunkContext(stage.name, k, stage.run, uses_seed="seed" in stage.globals_read)
+        for other in stage.reads:
+            ctx.lookups[other] = {r["id"]: r for r in ChunkStore(data / other).read(k).to_pylist()}
+        for _ in stage.process(rows, ctx):
+            pass
+    return time.perf_counter() - t
+
+
+@dataclasses.dataclass(frozen=True)
+class NoopConfig:
+    n: int = 20_000
+
+
+class NoopStage(Stage):
+    """A source stage whose backend does nothing: the runner's cost alone (fingerprints, accounting,
+    Parquet writes of one small row per sample, manifests)."""
+
+    name = "scenes"
+    config_cls = NoopConfig
+    schema = pa.schema([("id", pa.string())])
+
+    def source_rows(self):
+        return [{"id": f"{i:07d}", "index": i} for i in range(self.config.n)]
+
+    def process(self, rows, ctx):
+        for row in rows:
+            yield {"id": row["id"]}
+
+
+def shard_reads(shards: Path, tmp: Path) -> dict[str, float]:
+    import datasets
+    import pyarrow.parquet as pq
+
+    from pipeline.images import decode_image
+    from pipeline.shards import shard_files
+
+    files = shard_files(shards)
+    rows = sum(pq.ParquetFile(f).metadata.num_rows for f in files)
+    t_pa, _ = _timed(lambda: [pq.read_table(f) for f in files])
+    t_pa_dec, _ = _timed(lambda: [decode_image(r["image"]["bytes"]) for f in files
+                                  for r in pq.read_table(f, columns=["image"]).to_pylist()])
+    cache = tmp / "hf-cache"
+    t_cold, ds = _timed(lambda: datasets.load_dataset(str(shards), cache_dir=str(cache)))
+    t_warm, ds = _timed(lambda: datasets.load_dataset(str(shards), cache_dir=str(cache)))
+    t_iter, _ = _timed(lambda: [row["image"].size for split in ds.values() for row in split])
+    return {"rows": rows, "pyarrow_read": t_pa, "pyarrow_read_decode": t_pa_dec, "datasets_cold": t_cold,
+            "datasets_warm": t_warm, "datasets_iter_decode": t_iter}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--scenes", type=int, default=256)
+    ap.add_argument("--chunk", type=int, default=16)
+    ap.add_argument("--no-ray", action="store_true")
+    ap.add_argument("--keep", action="store_true", help="keep the temp directory")
+    args = ap.parse_args()
+    cores = available_cores()
+    tmp = Path(tempfile.mkdtemp(prefix="bench-exec-"))
+    data = tmp / "data"
+    params = _params(args.scenes, args.chunk, tmp)
+    print(f"bench_executors: {args.scenes} scenes, chunks of {args.chunk}, {cores} cores, in {tmp}")
+    for name in ("scenes", "dedup"):
+        run_stage(make_stage(get_stage(name), params), data, progress=False)
+
+    executors = {"serial": ExecutorParams(workers=1), f"local x{cores}": ExecutorParams(workers=cores)}
+    if not args.no_ray:
+        executors[f"ray x{cores}"] = ExecutorParams(backend="ray", workers=cores, ray=RayParams(object_store_mb=256))
+    times: dict[str, dict[str, float]] = {}
+    bare: dict[str, float] = {}
+    for name in STAGES:
+        times[name] = {}
+        bare[name] = bare_loop(make_stage(get_stage(name), params), data)
+        reference = None
+        for label, ex in executors.items():
+            out = tmp / "runs" / label.replace(" ", "_") / name
+            seconds, summary = _timed(lambda: run_stage(make_stage(get_stage(name), params), data, out_dir=out,
+                                                         progress=False, executor=ex))
+            times[name][label] = seconds
+            got = _tree(out)
+            if reference is None:
+                reference = got
+                shutil.copytree(out, data / name, dirs_exist_ok=True)  # the next stage's input
+            elif got != reference:
+                print(f"  !! {name} on {label}: bytes differ from the serial run")
+                return 1
+        n_in = summary.n_in
+        times[name]["n"] = n_in
+
+    print("\nper-stage throughput, one process (samples/s), and the runner against the bare loop")
+    print(f"  {'stage':8s} {'samples/s':>10s} {'runner s':>9s} {'bare s':>8s} {'overhead':>9s}")
+    for name in STAGES:
+        t = times[name]["serial"]
+        print(f"  {name:8s} {times[name]['n'] / t:10.1f} {t:9.2f} {bare[name]:8.2f} {t / bare[name] - 1:9.1%}")
+    noop = NoopStage(NoopConfig(), RunParams(seed=0, chunk_size=64))
+    t_noop, _ = _timed(lambda: run_stage(noop, tmp / "noop", progress=False))
+    print(f"  no-op stage: {NoopConfig.n} samples in {t_noop:.2f} s = {t_noop / NoopConfig.n * 1e6:.0f} us a sample "
+          f"(chunks of 64)")
+
+    print("\nexecutors on the same chunks (wall s; ratio = serial / this); outputs byte-identical")
+    labels = list(executors)
+    print(f"  {'stage':8s} " + " ".join(f"{lab:>12s} {'ratio':>6s}" for lab in labels))
+    for name in STAGES:
+        row = times[name]
+        print(f"  {name:8s} " + " ".join(f"{row[lab]:12.2f} {row['serial'] / row[lab]:6.2f}" for lab in labels))
+    total = {lab: sum(times[n][lab] for n in STAGES) for lab in labels}
+    print(f"  {'4 stages':8s} " + " ".join(f"{total[lab]:12.2f} {total['serial'] / total[lab]:6.2f}" for lab in labels))
+
+    run_stage(make_stage(get_stage("split"), params), data, progress=False)
+    stage = make_stage(get_stage("shard"), params)
+    stage.run_sink(data, None, Selection(), progress=False)
+    r = shard_reads(tmp / "shards", tmp)
+    print(f"\nshard reads: {r['rows']} rows")
+    for key in ("pyarrow_read", "pyarrow_read_decode", "datasets_cold", "datasets_warm", "datasets_iter_decode"):
+        print(f"  {key:22s} {r[key]:7.3f} s  {r['rows'] / r[key]:9.0f} rows/s")
+    if not args.keep:
+        shutil.rmtree(tmp, ignore_errors=True)
+    if not args.no_ray:
+        import ray
+
+        ray.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

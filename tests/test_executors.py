@@ -1,0 +1,177 @@
+"""Executors (pipeline/executors.py): a pool of local workers and Ray write the bytes the serial runner
+writes; a chunk that fails stops the stage, keeps the finished chunks, and a rerun completes them; the
+executor params are checked like every other section."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import pyarrow as pa
+import pytest
+
+import schemas
+from pipeline.cli import main
+from pipeline.config import ConfigError, RunParams
+from pipeline.executors import ExecutorParams, LocalPoolExecutor, SerialExecutor, build_executor_params, executor_for
+from pipeline.runner import Reject, Stage, run_stage
+from pipeline.store import ChunkStore
+
+DAG = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard")
+
+
+def _tree(d: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
+
+
+def _run_dag(root: Path, executor: str) -> None:
+    root.mkdir()
+    params = root / "params.yaml"
+    params.write_text(
+        "seed: 3\nchunk_size: 3\nscenes: {num_scenes: 12}\n"
+        "render: {width: 160, height: 160}\n"
+        f"shard: {{out_dir: {root / 'shards'}, max_rows: 5}}\n"
+        f"executor: {executor}\n"
+    )
+    for stage in DAG:
+        assert main(["--params", str(params), "run", stage, "--data", str(root / "data"), "--no-progress"]) == 0, stage
+
+
+@pytest.fixture(scope="module")
+def ray_local():
+    ray = pytest.importorskip("ray")
+    yield ray
+    if ray.is_initialized():
+        ray.shutdown()
+
+
+@pytest.mark.slow
+def test_local_pool_and_ray_write_the_serial_bytes(tmp_path, ray_local):
+    _run_dag(tmp_path / "serial", "{workers: 1}")
+    _run_dag(tmp_path / "pool", "{backend: local, workers: 2}")
+    _run_dag(tmp_path / "ray", "{backend: ray, workers: 2, ray: {object_store_mb: 128}}")
+    assert ray_local.is_initialized()  # the Ray runs did run on Ray
+    for stage in DAG[:-1]:
+        serial = _tree(tmp_path / "serial" / "data" / stage)
+        assert len([k for k in serial if k.endswith(".json")]) == 4, stage  # 12 scenes in chunks of 3
+        for other in ("pool", "ray"):
+            assert _tree(tmp_path / other / "data" / stage) == serial, (other, stage)
+    shards = _tree(tmp_path / "serial" / "shards")
+    assert shards and _tree(tmp_path / "pool" / "shards") == shards == _tree(tmp_path / "ray" / "shards")
+
+
+# --- a stage whose chunk fails, run on a pool --------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class CountConfig:
+    n: int = 12
+    fail_index: int = -1  # the sample whose chunk raises (-1: none)
+
+
+class CountStage(Stage):
+    """A source stage: sample i -> {"id", "value": i * i}; a reject for every multiple of 5."""
+
+    name = "scenes"  # a real stage name: executor params per stage are keyed by stage names
+    config_cls = CountConfig
+    schema = pa.schema([("id", pa.string()), ("value", pa.int64())])
+
+    def source_rows(self):
+        return [{"id": f"s{i:03d}", "index": i} for i in range(self.config.n)]
+
+    def process(self, rows, ctx):
+        for row in rows:
+            if row["index"] == self.config.fail_index:
+                raise ValueError(f"sample {row['id']} is broken on purpose")
+            if row["index"] % 5 == 0:
+                yield Reject(row["id"], "multiple_of_five", "by construction")
+            else:
+                yield {"id": row["id"], "value": row["index"] ** 2}
+
+
+def test_a_failing_chunk_stops_the_pool_keeps_finished_chunks_and_a_rerun_completes(tmp_path):
+    run = RunParams(seed=0, chunk_size=2)
+    pool = ExecutorParams(workers=2)
+    assert isinstance(executor_for(pool, CountStage(CountConfig(), run), 6), LocalPoolExecutor)
+    with pytest.raises(ValueError, match="s008 is broken on purpose"):
+        run_stage(CountStage(CountConfig(fail_index=8), run), tmp_path / "a", progress=False, executor=pool)
+    store = ChunkStore(tmp_path / "a" / "scenes")
+    finished = store.chunks()
+    assert 4 not in finished  # chunk 4 holds s008 and s009
+    for k in finished:  # whatever finished is complete and consistent
+        m = store.manifest(k)
+        assert store.read(k).num_rows == m["n_out"] and m["n_in"] == 2
+    # the fixed stage has another config, so every chunk is recomputed; same config = same fingerprints
+    s = run_stage(CountStage(CountConfig(), run), tmp_path / "a", progress=False, executor=pool)
+    assert (s.n_in, s.n_out, s.n_rejected, dict(s.reasons)) == (12, 9, 3, {"multiple_of_five": 3})
+    again = run_stage(CountStage(CountConfig(), run), tmp_path / "a", progress=False, executor=pool)
+    assert again.chunks_skipped == 6 and again.computed_in == 0
+    run_stage(CountStage(CountConfig(), run), tmp_path / "b", progress=False)  # serial
+    assert _tree(tmp_path / "a" / "scenes") == _tree(tmp_path / "b" / "scenes")
+    values = [r["value"] for k in store.chunks() for r in store.read(k).to_pylist()]
+    assert values == [1, 4, 9, 16, 36, 49, 64, 81, 121]
+
+
+def test_which_stages_spread_their_chunks():
+    run = RunParams(seed=0, chunk_size=2)
+    stage = CountStage(CountConfig(), run)
+    assert isinstance(executor_for(None, stage, 6), SerialExecutor)
+    assert isinstance(executor_for(ExecutorParams(workers=1), stage, 6), SerialExecutor)
+    assert isinstance(executor_for(ExecutorParams(workers=2), stage, 1), SerialExecutor)  # nothing to spread
+    one_for_scenes = build_executor_params({"workers": 2, "stages": {"scenes": {"workers": 1}}})
+    assert isinstance(executor_for(one_for_scenes, stage, 6), SerialExecutor)
+    from stages.dedup import DedupConfig, DedupStage
+    from stages.split import SplitConfig, SplitStage
+
+    assert isinstance(executor_for(ExecutorParams(workers=2), DedupStage(DedupConfig(), run), 6), SerialExecutor)
+    assert isinstance(executor_for(ExecutorParams(workers=2), SplitStage(SplitConfig(), run), 6), SerialExecutor)
+
+
+def test_model_stages_are_the_ones_ray_keeps_in_actors():
+    from pipeline.runner import make_stage
+    from stages import get_stage
+
+    def uses(stage, **section):
+        return make_stage(get_stage(stage), {stage: section}).uses_model
+
+    assert uses("grasp", backend="grconvnet") and uses("grasp", backend="ggcnn")
+    assert not uses("grasp", backend="antipodal")
+    assert not uses("render") and uses("render", backend="diffusers", diffusers={"model": "some/sd-model"})
+    assert uses("render", depth_model={"model": "some/depth-model"})
+    assert not uses("ground") and uses("ground", backend="owlv2-sam")
+    assert not uses("scenes") and uses("scenes", backend="transformers", transformers={"model": "some/llm"})
+
+
+@pytest.mark.parametrize(
+    "section, message",
+    [
+        ({"backend": "dask"}, "executor.backend: expected one of 'local', 'ray'"),
+        ({"workers": -1}, "executor.workers: must be >= 0"),
+        ({"wokers": 2}, "executor.wokers: unknown key"),
+        ({"ray": {"num_gpus": -1}}, "executor.ray.num_gpus: must be >= 0"),
+        ({"ray": {"adress": "auto"}}, "executor.ray.adress: unknown key"),
+        ({"stages": {"rendr": {"workers": 1}}}, "executor.stages.rendr: not a stage"),
+        ({"stages": {"render": {"gpus": 1}}}, "executor.stages.render.gpus: unknown key"),
+    ],
+)
+def test_bad_executor_params_name_the_key(section, message):
+    with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        build_executor_params(section, "params.yaml")
+
+
+def test_per_stage_overrides_and_the_command_line(tmp_path, capsys):
+    p = build_executor_params({"workers": 4, "ray": {"num_gpus": 0.5},
+                               "stages": {"ground": {"workers": 1, "num_gpus": 1}}})
+    assert p.for_stage("ground").workers == 1 and p.for_stage("ground").ray.num_gpus == 1
+    assert p.for_stage("render").workers == 4 and p.for_stage("render").ray.num_gpus == 0.5
+    params = tmp_path / "params.yaml"
+    params.write_text("scenes: {num_scenes: 4}\nexecutor: {workers: 3}\n")
+    assert main(["--params", str(params), "check"]) == 0
+    params.write_text("scenes: {num_scenes: 4}\nexecutor: {workers: -3}\n")
+    assert main(["--params", str(params), "check"]) == 2
+    assert "executor.workers: must be >= 0" in capsys.readouterr().err
+    # --workers overrides the params (here back to a valid value)
+    assert main(["--params", str(params), "run", "scenes", "--workers", "1", "--data", str(tmp_path / "d"),
+                 "--no-progress"]) == 0
+    assert json.loads((tmp_path / "d" / "scenes" / "chunk-00000.json").read_text())["n_in"] == 4
