@@ -61,12 +61,13 @@ stages:
       - data/evaluate: {cache: false}
   report:
     cmd: python -m pipeline run report
-    deps: [pipeline, schemas, stages/__init__.py, stages/report.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard, data/evaluate]
-    params: [report]
+    deps: [pipeline, schemas, stages/__init__.py, stages/report.py, stages/report_plots.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard, data/evaluate, shards]
+    params: [report, shard]
     metrics:
       - metrics.json: {cache: false}
     outs:
       - timings.json: {cache: false}
+      - report: {cache: false}  # the plots, their tables and preview.png (the top-level plots: below)
   # Trains the project's grasp net (about 25 minutes on 2 cores). Frozen: `dvc repro` never runs it; the
   # shipped weights are committed. To retrain: make train-grasp (README, "Training the grasp net").
   train_grasp:
@@ -76,3 +77,57 @@ stages:
     outs:
       - models/graspnet/graspnet.safetensors: {cache: false}
       - models/graspnet/graspnet.json: {cache: false}
+
+# What `dvc plots show` draws (stages/report_plots.py): the report stage's PNG figures as images, and the
+# same numbers from the CSV table beside each figure as Vega-Lite charts. `dvc plots show --json` needs no
+# browser; the PNGs are the offline route (the HTML loads vega from a CDN).
+plots:
+  - report/description_words.png
+  - report/object_names.png
+  - report/part_names.png
+  - report/split.png
+  - report/torque.png
+  - report/grasps_per_part.png
+  - report/grasps_per_object.png
+  - report/rejects.png
+  - report/preview.png
+  - report/description_words.csv:
+      template: bar_horizontal
+      x: descriptions
+      y: words
+      title: Words per scene description
+  - report/object_names.csv:
+      template: bar_horizontal_sorted
+      x: mentions
+      y: object
+      title: Most frequent object names
+  - report/part_names.csv:
+      template: bar_horizontal_sorted
+      x: mentions
+      y: part
+      title: Most frequent part names
+  - report/split.csv:
+      template: bar_horizontal
+      x: count
+      y: label
+      title: Base / new split
+  - report/torque.csv:
+      template: bar_horizontal
+      x: grasps
+      y: bin
+      title: Grasps per T~ bin
+  - report/grasps_per_part.csv:
+      template: linear
+      x: grasps
+      y: [parts_stored, parts_positive]
+      title: Parts by stored and positive grasps
+  - report/grasps_per_object.csv:
+      template: linear
+      x: grasps
+      y: [objects_stored, objects_positive]
+      title: Objects by stored and positive grasps
+  - report/rejects.csv:
+      template: bar_horizontal
+      x: count
+      y: label
+      title: Rejects by stage and reason

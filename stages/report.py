@@ -2,13 +2,16 @@
 sizes, the language of the kept scenes (description lengths, object and part vocabulary: the paper's
 Fig. 2b and 2c), and the end-to-end account (every scene is in a shard or in exactly one stage's ledger).
 Timings of the last full run of each stage go to ``timings.json`` (they vary run to run; the metrics
-do not)."""
+do not). ``report.plots_dir`` (``report/``) gets PNG plots of these numbers and of the filter's T~, each
+with a CSV table of the plotted values (:mod:`stages.report_plots`), and ``preview.png``: a contact sheet
+of ``report.preview`` samples of the shards (:mod:`pipeline.preview`)."""
 
 from __future__ import annotations
 
 import collections
 import json
 import re
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.compute as pc
 
+from pipeline.config import require
 from pipeline.runner import RunSummary, Selection, Stage
 from pipeline.store import ChunkStore, write_json
 from stages.filter import NEGATIVE_REASONS
@@ -23,12 +27,32 @@ import schemas
 
 CHUNKED = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split")
 REVIEW_REASONS = ("blank_image", "low_clip_score", "implausible_size", "objects_missing")  # stages/ground/review.py
+LANGUAGE_TOP = 25  # object and part names kept in metrics.json, most frequent first
 
 
 @dataclass(frozen=True)
 class ReportConfig:
+    """Where the report goes. ``plots_dir`` gets the PNG plots, a CSV table of the plotted values beside
+    each one (what ``dvc plots`` reads) and ``preview.png``: ``preview`` samples of the shards drawn with
+    seed ``preview_seed`` (0 = no preview). ``top_n`` names per vocabulary bar chart (the metrics keep the
+    ``LANGUAGE_TOP`` most frequent)."""
+
     metrics: str = "metrics.json"
     timings: str = "timings.json"
+    plots_dir: str = "report"
+    preview: int = 16
+    preview_seed: int = 0
+    top_n: int = 20
+
+    def __post_init__(self) -> None:
+        for name in ("metrics", "timings"):
+            path = getattr(self, name)
+            require(bool(path) and not path.endswith("/"), name, f"must be a file path, got {path!r}")
+        require(self.metrics != self.timings, "timings", "must differ from metrics")
+        require(bool(self.plots_dir), "plots_dir", "must be a directory path")
+        require(0 <= self.preview <= 256, "preview", f"must be in [0, 256], got {self.preview}")
+        require(self.preview_seed >= 0, "preview_seed", f"must be >= 0, got {self.preview_seed}")
+        require(1 <= self.top_n <= LANGUAGE_TOP, "top_n", f"must be in [1, {LANGUAGE_TOP}], got {self.top_n}")
 
 
 def _quantiles(values: np.ndarray) -> dict[str, float]:
@@ -79,9 +103,9 @@ def language_stats(scenes) -> dict:
         "objects_per_scene": _quantiles(np.asarray(n_objects, dtype=np.float64)),
         "parts_per_object": _quantiles(np.asarray(n_parts, dtype=np.float64)),
         "object_names": {"distinct": len(objects), "mentions": sum(objects.values()),
-                         "top": dict(sorted(objects.items(), key=lambda kv: (-kv[1], kv[0]))[:25])},
+                         "top": dict(sorted(objects.items(), key=lambda kv: (-kv[1], kv[0]))[:LANGUAGE_TOP])},
         "part_names": {"distinct": len(parts), "mentions": sum(parts.values()),
-                       "top": dict(sorted(parts.items(), key=lambda kv: (-kv[1], kv[0]))[:25])},
+                       "top": dict(sorted(parts.items(), key=lambda kv: (-kv[1], kv[0]))[:LANGUAGE_TOP])},
         "instructions": {"object_level": levels.get("object", 0), "part_level": levels.get("part", 0),
                          "words": _quantiles(np.asarray(ins_words, dtype=np.float64))},
     }
@@ -92,18 +116,32 @@ def _kept_scenes(dstore: ChunkStore):
         yield from dstore.read(k, ["description", "objects", "instructions"]).to_pylist()
 
 
-def _grasp_metrics(fstore: ChunkStore) -> dict:
-    """T~ and grasp statistics of the filter output (the ``torque`` section of metrics.json).
+@dataclass(frozen=True)
+class Grasps:
+    """Every grasp of the filter output, flattened: ``torque`` (G,) float64 T~, ``positive`` (G,) bool,
+    ``reason`` (G,) object (the ``negative_reason``: None for a positive), ``keys`` (G, 3) int64
+    (sample row, object_index, part_index) and ``positive_per_sample`` (S,) the ``n_positive`` column."""
 
-    ``positive`` / ``positive_fraction`` / ``positive_T`` / ``positive_per_sample`` describe the grasps
-    flagged positive (T~ > 0, owned and collision-free; T~ > 0 alone with ``filter.clean: false``);
-    ``torque_positive`` counts T~ > 0 alone. ``negative_reasons`` counts each ``negative_reason`` with its
-    share of all grasps; ``cleaning`` says how many T~-positive grasps the ownership and jaw-collision
-    checks removed and that share of the T~-positive grasps. ``grasps_per_part`` /
-    ``positive_grasps_per_part`` are quantiles over the parts with at least one stored grasp (grasps
-    grouped by (id, object_index, part_index)), ``positive_grasps_per_object`` over the objects with at
-    least one stored grasp.
-    """
+    torque: np.ndarray
+    positive: np.ndarray
+    reason: np.ndarray
+    keys: np.ndarray
+    positive_per_sample: np.ndarray
+
+    def per_group(self, level: str) -> tuple[np.ndarray, np.ndarray]:
+        """Stored and positive grasps per ``"part"`` (id, object, part) or ``"object"`` (id, object), over
+        the groups with at least one stored grasp (in key order); two (groups,) float64 arrays."""
+        cols = {"part": slice(0, 3), "object": slice(0, 2)}[level]
+        if len(self.torque) == 0:
+            return np.zeros(0), np.zeros(0)
+        _, inv = np.unique(self.keys[:, cols], axis=0, return_inverse=True)
+        inv = inv.reshape(-1)
+        return (np.bincount(inv).astype(np.float64),
+                np.bincount(inv, weights=self.positive.astype(np.float64)))
+
+
+def load_grasps(fstore: ChunkStore) -> Grasps:
+    """The filter stage's grasps (:class:`Grasps`), chunk by chunk in chunk order."""
     torque, positive, reason, per_sample_pos, keys = [], [], [], [], []
     n_rows = 0
     for k in fstore.chunks():
@@ -121,11 +159,29 @@ def _grasp_metrics(fstore: ChunkStore) -> dict:
                                      flat.field("part_index").to_numpy(zero_copy_only=False)]).astype(np.int64))
         per_sample_pos.append(t.column("n_positive").to_numpy())
         n_rows += t.num_rows
-    torque = np.concatenate(torque) if torque else np.zeros(0)
-    positive = np.concatenate(positive) if positive else np.zeros(0, bool)
-    reason = np.concatenate(reason) if reason else np.zeros(0, object)
-    keys = np.concatenate(keys) if keys else np.zeros((0, 3), np.int64)
-    per_sample_pos = np.concatenate(per_sample_pos) if per_sample_pos else np.zeros(0)
+    return Grasps(
+        torque=np.concatenate(torque).astype(np.float64) if torque else np.zeros(0),
+        positive=np.concatenate(positive) if positive else np.zeros(0, bool),
+        reason=np.concatenate(reason) if reason else np.zeros(0, object),
+        keys=np.concatenate(keys) if keys else np.zeros((0, 3), np.int64),
+        positive_per_sample=np.concatenate(per_sample_pos) if per_sample_pos else np.zeros(0),
+    )
+
+
+def _grasp_metrics(grasps: Grasps) -> dict:
+    """T~ and grasp statistics of the filter output (the ``torque`` section of metrics.json).
+
+    ``positive`` / ``positive_fraction`` / ``positive_T`` / ``positive_per_sample`` describe the grasps
+    flagged positive (T~ > 0, owned and collision-free; T~ > 0 alone with ``filter.clean: false``);
+    ``torque_positive`` counts T~ > 0 alone. ``negative_reasons`` counts each ``negative_reason`` with its
+    share of all grasps; ``cleaning`` says how many T~-positive grasps the ownership and jaw-collision
+    checks removed and that share of the T~-positive grasps. ``grasps_per_part`` /
+    ``positive_grasps_per_part`` are quantiles over the parts with at least one stored grasp (grasps
+    grouped by (id, object_index, part_index)), ``positive_grasps_per_object`` over the objects with at
+    least one stored grasp.
+    """
+    torque, positive, reason = grasps.torque, grasps.positive, grasps.reason
+    per_sample_pos = grasps.positive_per_sample
     n = len(torque)
     pos = torque[positive]
     t_pos = int((torque > 0).sum())
@@ -134,16 +190,8 @@ def _grasp_metrics(fstore: ChunkStore) -> dict:
     def share(a: int, b: int) -> float:
         return float(a / b) if b else 0.0
 
-    def per_group(cols: slice) -> tuple[np.ndarray, np.ndarray]:
-        if n == 0:
-            return np.zeros(0), np.zeros(0)
-        _, inv = np.unique(keys[:, cols], axis=0, return_inverse=True)
-        inv = inv.reshape(-1)
-        return (np.bincount(inv).astype(np.float64),
-                np.bincount(inv, weights=positive.astype(np.float64)))
-
-    part_n, part_pos = per_group(slice(0, 3))
-    _, obj_pos = per_group(slice(0, 2))
+    part_n, part_pos = grasps.per_group("part")
+    _, obj_pos = grasps.per_group("object")
     removed = counts["not_owned"] + counts["jaw_collision"]
     return {
         "grasps": int(n),
@@ -181,7 +229,9 @@ def _grasp_eval(data_dir: Path) -> dict | None:
             if k in result}
 
 
-def build_metrics(data_dir: Path) -> dict:
+def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
+    """metrics.json from the stages' outputs under ``data_dir``; ``grasps``: the filter output already
+    loaded (:func:`load_grasps`), else it is read here."""
     data_dir = Path(data_dir)
     stages, first_reject = {}, {}
     for name in CHUNKED + ("shard",):
@@ -211,7 +261,7 @@ def build_metrics(data_dir: Path) -> dict:
         if stages[a]["out"] != stages[b]["in"]:
             raise ValueError(f"report: {a} put out {stages[a]['out']} samples but {b} took in {stages[b]['in']}")
 
-    grasp_stats = _grasp_metrics(ChunkStore(data_dir / "filter"))
+    grasp_stats = _grasp_metrics(grasps if grasps is not None else load_grasps(ChunkStore(data_dir / "filter")))
     nearest = []
     dstore = ChunkStore(data_dir / "dedup")
     for k in dstore.chunks():
@@ -251,20 +301,48 @@ def build_metrics(data_dir: Path) -> dict:
 
 class ReportStage(Stage):
     name = "report"
+    sections_read = ("shard",)  # shard.out_dir: where the preview's samples come from
     config_cls = ReportConfig
     schema = schemas.REJECTS
+    code = ("stages/report.py", "stages/report_plots.py")
     sink = True
 
     def run_sink(self, data_dir: Path, out_dir: Path | None, selection: Selection, progress: bool = True) -> RunSummary:
         t0 = time.perf_counter()
-        metrics = build_metrics(Path(data_dir))
+        grasps = load_grasps(ChunkStore(Path(data_dir) / "filter"))
+        metrics = build_metrics(Path(data_dir), grasps)
         write_json(metrics, Path(self.config.metrics))
         logs = {p.stem: json.loads(p.read_text()) for p in sorted((Path(data_dir) / "_logs").glob("*.json"))}
         write_json(logs, Path(self.config.timings))
+        self.write_report(metrics, grasps)
         s = RunSummary(self.name, Path(self.config.metrics))
         s.n_in = s.n_out = metrics["accounting"]["scenes"]
         s.seconds = time.perf_counter() - t0
         return s
+
+    def write_report(self, metrics: dict, grasps: Grasps) -> None:
+        """The plots and their tables, and ``preview.png`` (with ``preview.json``: the ids shown) from the
+        shards in ``shard.out_dir``; without shards the preview is left out, saying so on stderr."""
+        from stages.report_plots import plot_tables, write_plots
+
+        plots = Path(self.config.plots_dir)
+        tables = plot_tables(metrics, grasps.torque, grasps.reason, grasps.per_group("part"),
+                             grasps.per_group("object"), self.config.top_n)
+        write_plots(tables, plots)
+        preview, listing = plots / "preview.png", plots / "preview.json"
+        for stale in (preview, listing):
+            stale.unlink(missing_ok=True)
+        if self.config.preview == 0:
+            return
+        from pipeline.preview import write_preview
+
+        shards = Path(self.sections["shard"].out_dir)
+        try:
+            ids = write_preview(shards, preview, self.config.preview, seed=self.config.preview_seed)
+        except FileNotFoundError as exc:
+            print(f"report: {exc}; {preview} not written", file=sys.stderr)
+            return
+        write_json({"n": self.config.preview, "seed": self.config.preview_seed, "split": None, "ids": ids}, listing)
 
 
 STAGE = ReportStage

@@ -104,3 +104,4 @@ evaluate:               # base-to-new grasp success, target given (python -m pip
 report:
   metrics: data/eval/metrics.json
   timings: data/eval/timings.json
+  plots_dir: data/eval/report

@@ -103,6 +103,7 @@ evaluate:               # base-to-new grasp success, target given (python -m pip
 report:
   metrics: data/train/metrics.json
   timings: data/train/timings.json
+  plots_dir: data/train/report
 
 train_grasp:            # python -m pipeline --params models/graspnet/train-data.yaml train-grasp
   shards: data/train/shards
