@@ -9,6 +9,7 @@ config's ``__post_init__`` and use :func:`require`, so a bad value is reported t
 from __future__ import annotations
 
 import dataclasses
+import math
 import types
 import typing
 from collections.abc import Mapping
@@ -146,6 +147,8 @@ def _coerce(value: Any, tp: Any, key: str, source: str) -> Any:
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             fail("a number")
+        if not math.isfinite(value):  # YAML .nan / .inf: no setting means "not a number" or "no limit"
+            fail("a finite number")
         return float(value)
     if tp is str:
         if not isinstance(value, str):

@@ -11,10 +11,16 @@ failed, in the order ``"torque"`` (T~ <= 0), ``"not_owned"``, ``"jaw_collision"`
 
 Negatives are kept and flagged unless ``filter.keep_negatives`` is false; a scene with fewer than
 ``filter.min_positive`` positive grasps is rejected (it teaches a grasp detector nothing).
+
+Rejects, per part (its candidates are left out): ``unscorable_mask`` (no T~ on the part's mask: empty or
+zero-area hull), ``bad_grasp`` (candidates that are no rectangle: a NaN or infinite field, a negative w or h),
+``unknown_part`` (candidates on a part the ground record has no mask for). Per sample: ``corrupt_mask`` (a
+ground mask that does not decode, or masks of different sizes), ``no_grasps``, ``no_positive_grasp``.
 """
 
 from __future__ import annotations
 
+import math
 from collections import Counter, defaultdict
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -74,9 +80,14 @@ class SceneMasks:
 
     @classmethod
     def from_ground(cls, ground: dict) -> "SceneMasks":
-        return cls(parts={(o["object_index"], p["part_index"]): decode_mask(p["mask"])
-                          for o in ground["objects"] for p in o["parts"]},
-                   objects={o["object_index"]: decode_mask(o["mask"]) for o in ground["objects"]})
+        """The masks of a ground record; ValueError when one cannot be decoded or they differ in size."""
+        masks = cls(parts={(o["object_index"], p["part_index"]): decode_mask(p["mask"])
+                           for o in ground["objects"] for p in o["parts"]},
+                    objects={o["object_index"]: decode_mask(o["mask"]) for o in ground["objects"]})
+        shapes = {m.shape for m in (*masks.parts.values(), *masks.objects.values())}
+        if len(shapes) > 1:
+            raise ValueError(f"the record's masks differ in size: {sorted(shapes)}")
+        return masks
 
     def _count(self, shape: tuple[int, int]) -> np.ndarray:
         """(H, W) uint16: how many object masks cover each pixel (computed once)."""
@@ -109,19 +120,28 @@ def score_grasps(grasps: list[dict], masks: SceneMasks | dict[tuple[int, int], n
 
     Returns
     -------
-    (scored rows (schemas.SCORED, in candidate order, unscorable parts' grasps left out),
-     [(object_index, part_index, detail)] for parts whose mask cannot be scored).
+    (scored rows (schemas.SCORED, in candidate order; the grasps of the failures below left out),
+     [(object_index, part_index, reason, detail)] for the parts whose grasps were left out: ``unscorable_mask``
+     (the part's mask has no T~), ``bad_grasp`` (candidates that are no rectangle: a NaN or infinite field, a
+     negative w or h), ``unknown_part`` (candidates on a part the masks do not have)).
     """
     if not isinstance(masks, SceneMasks):
         masks = SceneMasks(parts=dict(masks), objects={})
         config = None
     clean = config is not None and config.clean
     groups: dict[tuple[int, int], list[int]] = defaultdict(list)
+    invalid: dict[tuple[int, int, str], list[str]] = defaultdict(list)  # (object, part, reason) -> which grasps
     for n, g in enumerate(grasps):
-        groups[(g["object_index"], g["part_index"])].append(n)
+        key = (g["object_index"], g["part_index"])
+        if (why := _not_a_rectangle(g)) is not None:
+            invalid[(*key, "bad_grasp")].append(f"grasp {n} {why}")
+        elif key not in masks.parts:
+            invalid[(*key, "unknown_part")].append(f"grasp {n}")
+        else:
+            groups[key].append(n)
     torque = np.full(len(grasps), np.nan)
     reason: list[str | None] = [None] * len(grasps)
-    failed = []
+    failed = [(i, j, why, _invalid_detail(why, i, j, which)) for (i, j, why), which in invalid.items()]
     others: dict[int, np.ndarray] = {}
     to_check: list[int] = []  # owned T~-positive candidates, for one jaw-collision call per scene
     for key, rows in groups.items():
@@ -130,7 +150,7 @@ def score_grasps(grasps: list[dict], masks: SceneMasks | dict[tuple[int, int], n
         try:
             t = torque_surrogate(part, arr, boundary=boundary)
         except ValueError as exc:
-            failed.append((*key, str(exc)))
+            failed.append((*key, "unscorable_mask", str(exc)))
             continue
         torque[rows] = t
         for n, tn in zip(rows, t):
@@ -164,6 +184,24 @@ def score_grasps(grasps: list[dict], masks: SceneMasks | dict[tuple[int, int], n
     return scored, failed
 
 
+def _not_a_rectangle(g: dict) -> str | None:
+    """Why a candidate is no grasp rectangle (a field null, NaN or infinite; w or h negative), or None."""
+    for c in _COLS:
+        if g[c] is None or not math.isfinite(g[c]):
+            return f"{c}={g[c]}"
+    for c in ("w", "h"):
+        if g[c] < 0:
+            return f"{c}={g[c]} < 0"
+    return None
+
+
+def _invalid_detail(reason: str, i: int, j: int, which: list[str]) -> str:
+    shown = ", ".join(which[:5]) + (", ..." if len(which) > 5 else "")
+    if reason == "bad_grasp":
+        return f"{len(which)} candidate(s) are not finite rectangles with w, h >= 0: {shown}"
+    return f"{len(which)} candidate(s) on obj{i}/part{j}, which has no mask in the ground record: {shown}"
+
+
 class FilterStage(Stage):
     name = "filter"
     upstream = "grasp"
@@ -174,10 +212,15 @@ class FilterStage(Stage):
 
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
         for row in rows:
-            masks = SceneMasks.from_ground(ctx.lookup("ground", row["id"]))
+            ground = ctx.lookup("ground", row["id"])
+            try:
+                masks = SceneMasks.from_ground(ground)
+            except ValueError as exc:  # an RLE that does not decode, masks of different sizes
+                yield Reject(row["id"], "corrupt_mask", f"ground record: {exc}")
+                continue
             scored, failed = score_grasps(row["grasps"], masks, self.config.boundary, self.config)
-            for i, j, detail in failed:
-                yield Reject(row["id"], "unscorable_mask", detail, item=f"obj{i}/part{j}")
+            for i, j, why, detail in failed:
+                yield Reject(row["id"], why, detail, item=f"obj{i}/part{j}")
             n_pos = sum(g["positive"] for g in scored)
             why = Counter(g["negative_reason"] for g in scored if not g["positive"])
             n_scored = len(scored)

@@ -25,7 +25,7 @@ import numpy as np
 
 import schemas
 from pipeline.config import require
-from pipeline.images import decode_image
+from pipeline.images import ImageDecodeError, decode_image
 from pipeline.masks import decode_mask
 from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
@@ -185,6 +185,7 @@ def scene_input(row: dict, render: dict | None) -> SceneInput:
 
 class GraspStage(Stage):
     name = "grasp"
+    model_backends = frozenset({"grconvnet", "ggcnn"})  # Ray: actors that hold the net
     globals_read = ("seed",)
     upstream = "ground"
     reads = ("render",)
@@ -206,7 +207,11 @@ class GraspStage(Stage):
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
         needs_image = self.config.backend != "antipodal"
         for row in rows:
-            scene = scene_input(row, ctx.lookup("render", row["id"]) if needs_image else None)
+            try:
+                scene = scene_input(row, ctx.lookup("render", row["id"]) if needs_image else None)
+            except ImageDecodeError as exc:  # the ground stage checks both; a render record it never saw
+                yield Reject(row["id"], "corrupt_image", f"render record: {exc}")
+                continue
             found = self.backend.propose_scene(scene, lambda i, j: ctx.rng(row["id"], i, j))
             grasps = []
             for obj in row["objects"]:

@@ -324,6 +324,8 @@ def _matched(spec: NetSpec, tensors: dict[str, torch.Tensor], origin: str) -> di
         if tuple(t.shape) != tuple(ref.shape):
             raise WeightsError(f"{origin}: tensor {key!r} has shape {tuple(t.shape)}, but the {spec.arch} net of "
                                f"its spec expects {tuple(ref.shape)}")
+        if t.is_floating_point() and not bool(torch.isfinite(t).all()):
+            raise WeightsError(f"{origin}: tensor {key!r} holds NaN or infinite values")
         out[key] = t.detach().to(device="cpu", dtype=ref.dtype).contiguous().clone()
     return out
 
@@ -470,6 +472,8 @@ def load_net(path: str | os.PathLike) -> tuple[nn.Module, NetSpec]:
     tensors, metadata = _read_safetensors(p)
     try:
         spec = NetSpec.from_metadata(metadata)
+    except json.JSONDecodeError as exc:
+        raise WeightsError(f"{p}: its graspgen.netspec metadata is not valid JSON ({exc})") from None
     except (ValueError, TypeError, KeyError) as exc:
         raise WeightsError(f"{p}: {exc}") from None
     tensors = _matched(spec, tensors, str(p))

@@ -21,7 +21,10 @@ Rejects, per item (the object or part is dropped with a reason) unless marked pe
   object mask whose boundary runs along the image border; ``part_outside_object``, a part mask mostly
   outside its object's, before clipping; ``region_claimed``, two object masks overlapping above
   ``max_mask_iou`` (the lower score goes);
-- per sample: ``corrupt_image``; ``nothing_grounded`` when no object is usable.
+- ``renderer`` only: ``corrupt_mask``, a render mask that does not decode to an image-sized mask (another
+  size, RLE counts that do not describe it) or a part list of another length than the scene's;
+- per sample: ``corrupt_image`` (the image or its depth does not decode, or not at the record's size);
+  ``nothing_grounded`` when no object is usable.
 """
 
 from __future__ import annotations
@@ -34,7 +37,7 @@ import numpy as np
 
 import schemas
 from pipeline.config import require
-from pipeline.images import ImageDecodeError, decode_image
+from pipeline.images import ImageDecodeError, decode_depth_png, decode_image
 from pipeline.masks import bbox_xyxy, decode_mask, encode_mask
 from pipeline.registry import Registry
 from pipeline.runner import ChunkContext, Reject, Stage
@@ -107,15 +110,41 @@ class RendererBackend:
 
     @staticmethod
     def _one(scene: dict, rendered: dict) -> Found:
-        found = []
+        found, bad = [], []
+        shape = (rendered["height"], rendered["width"])
         drawn = {o["object_index"]: o for o in rendered["objects"]}
+        for i in sorted(set(drawn) - set(range(len(scene["objects"])))):
+            bad.append((i, "corrupt_mask", f"the render record has obj{i}, the scene {len(scene['objects'])} objects"))
         for i, obj in enumerate(scene["objects"]):
             r = drawn.get(i)
             if r is None:
                 continue  # not drawn: the render stage already rejected this object with its reason
-            parts = [decode_mask(p["mask"]) for p in r["parts"]]
-            found.append(Segment(i, decode_mask(r["mask"]), 1.0, parts, [1.0] * len(parts)))
-        return found, []
+            try:
+                if len(r["parts"]) != len(obj["parts"]):
+                    raise ValueError(f"{len(r['parts'])} part masks for the scene's {len(obj['parts'])} parts")
+                mask = _checked_mask(r["mask"], shape, "mask")
+                parts = [_checked_mask(p["mask"], shape, f"part{j} mask") for j, p in enumerate(r["parts"])]
+            except ValueError as exc:
+                bad.append((i, "corrupt_mask", f"{obj['name']}: {exc}"))
+                continue
+            found.append(Segment(i, mask, 1.0, parts, [1.0] * len(parts)))
+        return found, bad
+
+
+def _checked_mask(rle: dict, shape: tuple[int, int], what: str) -> np.ndarray:
+    """The (H, W) bool mask of an RLE that must describe a ``shape`` mask; ValueError saying why it does not.
+    pycocotools decodes some malformed counts without an error (short ones into uninitialised memory), so
+    the counts must also be what encoding the decoded mask gives back."""
+    h, w = shape
+    if tuple(rle["size"]) != (h, w):
+        raise ValueError(f"{what} is {rle['size'][1]}x{rle['size'][0]}, the image {w}x{h}")
+    try:
+        mask = decode_mask(rle)
+    except (ValueError, TypeError, UnicodeError) as exc:
+        raise ValueError(f"{what} does not decode ({exc})") from None
+    if encode_mask(mask)["counts"] != rle["counts"]:
+        raise ValueError(f"{what}: its RLE counts do not describe a {w}x{h} mask")
+    return mask
 
 
 @BACKENDS.register("renderer")
@@ -212,6 +241,7 @@ def _record(scene: dict, seg: Segment, config: GroundConfig, rules: RulesParams 
 
 class GroundStage(Stage):
     name = "ground"
+    model_backends = frozenset({"owlv2-sam", "grounding-dino-sam"})  # Ray: actors that hold the models
     upstream = "render"
     reads = ("dedup",)
     config_cls = GroundConfig
@@ -219,6 +249,11 @@ class GroundStage(Stage):
     code = ("stages/__init__.py", "stages/ground", "prompts/catalog.yaml", "prompts/materials.yaml",
             "prompts/lvis_v1_categories.tsv")
     backends = BACKENDS
+
+    @property
+    def uses_model(self) -> bool:
+        review = self.config.review
+        return self.config.backend in self.model_backends or bool(review.enabled and review.clip_model)
 
     def setup(self) -> None:
         from pipeline.catalog import load_catalog
@@ -253,6 +288,14 @@ class GroundStage(Stage):
         if image.shape[:2] != (row["height"], row["width"]):
             return Reject(row["id"], "corrupt_image",
                           f"image is {image.shape[1]}x{image.shape[0]}, record says {row['width']}x{row['height']}")
+        if row.get("depth") is not None:  # the grasp nets read it; a shard must not carry a broken one
+            try:
+                depth = decode_depth_png(row["depth"]["bytes"])
+            except ImageDecodeError as exc:
+                return Reject(row["id"], "corrupt_image", f"{row['depth']['path']}: {exc}")
+            if depth.shape != image.shape[:2]:
+                return Reject(row["id"], "corrupt_image",
+                              f"depth is {depth.shape[1]}x{depth.shape[0]}, image {image.shape[1]}x{image.shape[0]}")
         return image
 
     def _review_images(self, rows: list[dict], scenes: list[dict], decoded: list) -> list:

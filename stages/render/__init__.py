@@ -172,9 +172,16 @@ class ProceduralBackend:
 
     def render_scenes(self, scenes: list[dict], rngs: list) -> list[Frame]:
         """One frame per scene: the drawn objects with their encoded masks and poses; an object that could
-        not be drawn is an item reject with the renderer's reason, a scene with none drawn a sample reject."""
+        not be drawn is an item reject with the renderer's reason, a scene with none drawn a sample reject, as is
+        a scene on a surface the catalog cannot draw (``unknown_surface``)."""
         frames = []
         for scene, rng in zip(scenes, rngs):
+            if self.catalog.get_surface(scene["surface"]) is None:  # e.g. an LLM's own surface phrase
+                known = self.catalog.surface_phrases
+                frames.append(Frame(None, [], [Reject(scene["id"], "unknown_surface",
+                                                      f"the catalog has no surface {scene['surface']!r} to draw "
+                                                      f"({len(known)} known: {', '.join(known[:4])}, ...)")]))
+                continue
             out = self.render(scene, rng)
             rejects = [Reject(scene["id"], reason, detail, item=f"obj{i}") for i, reason, detail in out.unrendered]
             objects = []
@@ -218,6 +225,7 @@ def params_json(params: dict | None) -> str | None:
 
 class RenderStage(Stage):
     name = "render"
+    model_backends = frozenset({"diffusers"})  # Ray: actors that hold the model (and depth_model, below)
     globals_read = ("seed",)
     upstream = "dedup"
     config_cls = RenderConfig
@@ -226,6 +234,10 @@ class RenderStage(Stage):
     code = ("stages/__init__.py", "stages/render", "prompts/catalog.yaml", "prompts/materials.yaml",
             "prompts/lvis_v1_categories.tsv")
     backends = BACKENDS
+
+    @property
+    def uses_model(self) -> bool:
+        return self.config.backend in self.model_backends or bool(self.config.depth.enabled and self.config.depth_model.model)
 
     def setup(self) -> None:
         self.backend = BACKENDS.create(self.config.backend, self.config)

@@ -140,6 +140,7 @@ def validate_scene(scene: dict[str, Any]) -> str | None:
 
 class ScenesStage(Stage):
     name = "scenes"
+    model_backends = frozenset({"transformers"})  # Ray: actors that hold the LLM
     globals_read = ("seed", "chunk_size")
     upstream = None
     config_cls = ScenesConfig
