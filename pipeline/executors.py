@@ -31,6 +31,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import pickle
+import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -213,7 +214,25 @@ _WORKER: WorkerState | None = None
 
 def _pool_init(blob: bytes, data_dir: str, out_dir: str) -> None:
     global _WORKER
+    _exit_with_parent()
     _WORKER = make_worker_state(blob, data_dir, out_dir)
+
+
+def _exit_with_parent(poll_s: float = 0.5) -> None:
+    """Stop this worker when the process that started it is gone (killed, say): a pool worker's queue
+    never reports end-of-file (every worker holds its writing end), so it would otherwise wait forever. A
+    chunk it was writing is left as temp files, which the next run removes."""
+    import threading
+
+    parent = os.getppid()
+
+    def watch() -> None:
+        while True:
+            time.sleep(poll_s)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
 def _pool_run(task: ChunkTask) -> dict:

@@ -175,3 +175,65 @@ def test_per_stage_overrides_and_the_command_line(tmp_path, capsys):
     assert main(["--params", str(params), "run", "scenes", "--workers", "1", "--data", str(tmp_path / "d"),
                  "--no-progress"]) == 0
     assert json.loads((tmp_path / "d" / "scenes" / "chunk-00000.json").read_text())["n_in"] == 4
+
+
+def _children(pid: int) -> list[int]:
+    kids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            kids.append(int(stat.parent.name))
+    return kids
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.slow
+def test_a_killed_pool_run_leaves_no_workers_and_resumes_to_the_serial_bytes(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    root = Path(__file__).resolve().parents[1]
+    params = tmp_path / "params.yaml"
+    params.write_text("seed: 2\nchunk_size: 2\nscenes: {num_scenes: 24}\nrender: {width: 192, height: 192}\n"
+                      "executor: {workers: 2}\n")
+    for name, data in (("scenes", "a"), ("dedup", "a"), ("scenes", "b"), ("dedup", "b")):
+        assert main(["--params", str(params), "run", name, "--data", str(tmp_path / data), "--no-progress",
+                     "--workers", "1"]) == 0
+    cmd = [sys.executable, "-m", "pipeline", "--params", str(params), "run", "render", "--data", str(tmp_path / "a"),
+           "--no-progress"]
+    proc = subprocess.Popen(cmd, cwd=root, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env={**os.environ, "OMP_NUM_THREADS": "1"})
+    first = tmp_path / "a" / "render" / "chunk-00000.json"
+    deadline = time.monotonic() + 180
+    workers: list[int] = []
+    while proc.poll() is None and time.monotonic() < deadline:
+        workers = [p for p in _children(proc.pid) if "spawn_main" in Path(f"/proc/{p}/cmdline").read_text()] or workers
+        if len(list(first.parent.glob("chunk-*.json"))) >= 2 and len(workers) >= 2:
+            break
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert len(workers) >= 2, "the pool did not start before the stage ended; the test needs it mid-run"
+    done = len(list(first.parent.glob("chunk-*.json")))
+    assert done < 12, f"the kill landed after {done} of 12 chunks"
+    deadline = time.monotonic() + 10
+    while any(_alive(p) for p in workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not [p for p in workers if _alive(p)], "pool workers outlived the killed run"
+    assert main(["--params", str(params), "run", "render", "--data", str(tmp_path / "a"), "--no-progress"]) == 0
+    assert main(["--params", str(params), "run", "render", "--data", str(tmp_path / "b"), "--no-progress",
+                 "--workers", "1"]) == 0
+    assert _tree(tmp_path / "a" / "render") == _tree(tmp_path / "b" / "render")
