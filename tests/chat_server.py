@@ -7,6 +7,14 @@ served first, one per request in arrival order (an HTTP status with a body, a de
 body that is not JSON); ``hang_after`` makes every request after the first n wait forever (a server
 that stopped answering, to kill a client mid-chunk). Every request is recorded with its headers.
 
+Faults and keys (tests/test_faults.py, tests/test_secrets.py): ``drop_after`` closes the connection of
+every request after the first n without an answer (a server that crashed mid-batch; set it back to None
+and the server is back); ``die_after`` stops the server itself after n requests (the listening socket
+closes: later connections are refused; start a new ``ChatServer(port=...)`` to bring it back).
+``api_key`` makes the server check ``Authorization: Bearer <api_key>`` and answer 401 otherwise, with an
+error message that repeats the header it got (as careless servers do). ``Answer.echo_auth`` puts the
+request's Authorization header into the scripted error body (or the reply text).
+
 Run as a script (``python tests/chat_server.py PORT_FILE [DELAY_S]``) it serves in its own process and
 writes its port to PORT_FILE.
 """
@@ -34,6 +42,7 @@ class Answer:
     delay_s: float = 0.0
     headers: dict[str, str] = field(default_factory=dict)
     finish: str = "stop"
+    echo_auth: bool = False  # repeat the request's Authorization header in the error body / reply text
 
 
 def good_scene_text(seed: int) -> str:
@@ -53,10 +62,16 @@ _TEMPLATE = None
 
 
 class ChatServer:
-    def __init__(self, delay_s: float = 0.0, port: int = 0):
+    def __init__(self, delay_s: float = 0.0, port: int = 0, api_key: str | None = None):
         self.delay_s = delay_s
+        self.api_key = api_key
         self.script: list[Answer] = []
         self.hang_after: int | None = None
+        self.drop_after: int | None = None
+        self.die_after: int | None = None
+        self.dropped = 0
+        self.unauthorized = 0
+        self._stopped = False
         self.requests: list[dict] = []  # {"path", "headers", "body"} in arrival order
         self.answered = 0
         self._lock = threading.Lock()
@@ -83,14 +98,32 @@ class ChatServer:
                 if server.hang_after is not None and n >= server.hang_after:
                     server._release.wait()
                     return
+                dying = server.die_after is not None and n >= server.die_after
+                if dying or (server.drop_after is not None and n >= server.drop_after):
+                    with server._lock:
+                        server.dropped += 1
+                    self.close_connection = True  # no answer: the client sees the connection close
+                    if dying:
+                        threading.Thread(target=server.stop, daemon=True).start()
+                    return
+                auth = self.headers.get("Authorization")
+                if server.api_key is not None and auth != f"Bearer {server.api_key}":
+                    with server._lock:
+                        server.unauthorized += 1
+                    answer = Answer(401, body=json.dumps({"error": {
+                        "message": f"Incorrect API key provided: {auth!r}", "type": "invalid_request_error",
+                        "code": "invalid_api_key"}}).encode())
                 time.sleep(answer.delay_s or server.delay_s)
                 if answer.body is not None:
                     payload = answer.body
                 elif answer.status != 200:
-                    payload = json.dumps({"error": {"message": f"scripted {answer.status}"}}).encode()
+                    message = f"scripted {answer.status}" + (f" for Authorization {auth}" if answer.echo_auth else "")
+                    payload = json.dumps({"error": {"message": message}}).encode()
                 else:
                     seed = (body or {}).get("seed") or (body or {}).get("options", {}).get("seed") or 0
                     text = answer.text if answer.text is not None else good_scene_text(int(seed))
+                    if answer.echo_auth:
+                        text = f"{text} (you sent {auth})"
                     if self.path.endswith("/api/chat"):
                         payload = json.dumps({"model": body["model"], "message": {"role": "assistant", "content": text},
                                               "done": True, "done_reason": answer.finish}).encode()
@@ -121,10 +154,19 @@ class ChatServer:
         self._thread.start()
         return self
 
-    def __exit__(self, *exc) -> None:
+    def stop(self) -> None:
+        """Stop serving and close the listening socket (later connections are refused)."""
+        with self._lock:
+            if self._stopped:
+                return
+            self._stopped = True
         self._release.set()
-        self.httpd.shutdown()
+        if self._thread.is_alive():
+            self.httpd.shutdown()
         self.httpd.server_close()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
 
 
 if __name__ == "__main__":
