@@ -116,6 +116,25 @@ def _executor(params: dict, args: argparse.Namespace | None = None, source: str 
     return build_executor_params(data, getattr(args, "params", source))
 
 
+def _known_failure(exc: BaseException) -> str | None:
+    """A one-line message for a failure whose cause is outside the code (a full disk, a damaged chunk, an
+    LLM server that stopped answering, a GPU out of memory, a checkpoint that does not fit its net), with
+    where it happened; None for anything else (a bug: the traceback is wanted)."""
+    from pipeline.store import ChunkReadError, StoreWriteError
+
+    known: list[type] = [StoreWriteError, ChunkReadError]
+    for module, name in (("stages.scenes.openai_chat", "LLMUnavailable"), ("stages.grasp.weights", "WeightsError"),
+                         ("torch", "OutOfMemoryError")):
+        cls = getattr(sys.modules.get(module), name, None)
+        if cls is not None:
+            known.append(cls)
+    if not isinstance(exc, tuple(known)):
+        return None
+    where = "; ".join(getattr(exc, "__notes__", []))
+    hint = " (a smaller batch_size of that stage's backend may fit)" if type(exc).__name__ == "OutOfMemoryError" else ""
+    return f"{type(exc).__name__}: {exc}{hint}" + (f" [{where}]" if where else "")
+
+
 def _section(params: dict, name: str, cls, source: str, overrides: dict | None = None):
     from pipeline.config import build
 
@@ -283,11 +302,11 @@ def main(argv: list[str] | None = None) -> int:
     except AccountingError as exc:
         print(f"accounting error (a bug in the stage): {exc}", file=sys.stderr)
         return 3
-    except ValueError as exc:  # a grasp-net checkpoint that does not fit its net: say so, no traceback
-        weights = sys.modules.get("stages.grasp.weights")
-        if weights is None or not isinstance(exc, weights.WeightsError):
+    except Exception as exc:  # failures with a clear cause get one line, not a traceback; bugs still raise
+        message = _known_failure(exc)
+        if message is None:
             raise
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {message}", file=sys.stderr)
         return 1
     print(summary.line())
     return 0

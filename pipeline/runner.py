@@ -383,7 +383,12 @@ def compute_chunk(stage: Stage, data_dir: Path, out_dir: Path, k: int, fp: str, 
     if stage.chained:
         ctx.earlier = list(earlier)
         ctx.read_own = lambda j: store.read(j).to_pylist()
-    outs, rejects = _collect(stage, rows, ctx)
+    try:
+        outs, rejects = _collect(stage, rows, ctx)
+    except Exception as exc:
+        exc.add_note(f"in {stage.name} chunk {k} (samples {rows[0]['id'] if rows else '-'} ...); "
+                     f"finished chunks are kept, a rerun resumes")
+        raise
     manifest = {
         "stage": stage.name,
         "chunk": k,

@@ -32,8 +32,9 @@ At scale (1e5-1e6 scenes; N scenes, K of them kept, D = 384 dims, L ~ 50 tokens 
    and scores. A kept scene's ``nearest_id`` / ``nearest_score`` are its best candidate's.
    ``candidates = 0`` makes every earlier kept scene a candidate: the all-pairs method itself, O(N^2).
 
-The kept scenes' pooled vectors and token embeddings (float32) are appended to files in a temporary
-directory (``tempfile``, so ``TMPDIR``; deleted at the end) and read back with positioned reads: RAM
+The kept scenes' pooled vectors and token embeddings (float32) are appended to two files created in
+``TMPDIR`` and unlinked at once (the open descriptors keep them; the kernel frees the space when the
+stage ends, however it ends) and read back with positioned reads: RAM
 holds one block of encodings plus O(K) integers; the disk holds L (D + 1) 4 bytes a kept scene (about
 100 KB at L = 67: 10 GB for 1e5 scenes). The candidate sets depend on the block size only through the
 last bit of a cosine at a tie for the k-th place.
@@ -275,6 +276,7 @@ class _Spill:
 
     def __init__(self, path: str):
         self._fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_TRUNC, 0o600)
+        os.unlink(path)  # the open descriptor keeps the data; a killed run leaves no scratch on disk
         self.size = 0  # float32 values
 
     def append(self, *arrays: np.ndarray) -> int:
@@ -354,6 +356,7 @@ class KeepFirst:
         self.path = self._dir.name
         self._pooled = _Spill(os.path.join(self.path, "pooled.f32"))  # (kept, D)
         self._tokens = _Spill(os.path.join(self.path, "tokens.f32"))  # per kept scene: weights (L), tokens (L, D)
+        self._dir.cleanup()  # both files are open and unlinked: a kill (even SIGKILL) leaves nothing on disk
         self._start = array("q")  # where each kept scene's record starts in tokens.f32 (values)
         self._len = array("q")  # its number of tokens
         self.n_kept = 0

@@ -190,7 +190,7 @@ class ShardStage(Stage):
         fps = {s: [stores[s].manifest(k)["fingerprint"] for k in chunks] for s in SOURCES}
         fp = fingerprint({**self.identity(), "inputs": fps, "selection": selection.as_dict()})
         m = ledger.manifest(0)
-        if m and m.get("fingerprint") == fp and all((out / f).exists() for f in m.get("files", [])) and (out / "README.md").exists():
+        if m and m.get("fingerprint") == fp and _intact(out, m) and (out / "README.md").exists():
             summary.n_in, summary.n_out, summary.n_rejected = m["n_in"], m["n_out"], m["n_rejected"]
             summary.reasons.update(m["reasons"])
             summary.item_reasons.update(m["item_reasons"])
@@ -200,8 +200,9 @@ class ShardStage(Stage):
 
         files_dir = out / DATA_DIR
         files_dir.mkdir(parents=True, exist_ok=True)
-        for p in files_dir.glob(".tmp-*"):
-            p.unlink()
+        for p in files_dir.iterdir():  # temp files of a killed run: the writer's and write_parquet's own
+            if p.name.startswith(".") and ".tmp-" in p.name:
+                p.unlink()
         meta = hf_metadata()
         writers = {s: ShardWriter(files_dir, s, self.config, meta) for s in SPLITS}
         rejects: list[Reject] = []
@@ -256,6 +257,7 @@ class ShardStage(Stage):
         manifest = {
             "stage": self.name, "chunk": 0, "fingerprint": fp, "n_in": n_in, "n_out": n_out,
             "n_rejected": len(sample_rejects), "files": files, "counts": counts,
+            "sizes": {f: (out / f).stat().st_size for f in files},
             "reasons": dict(collections.Counter(r.reason for r in sample_rejects)),
             "item_reasons": dict(collections.Counter(r.reason for r in rejects if r.item is not None)),
         }
@@ -271,6 +273,15 @@ class ShardStage(Stage):
         summary.computed_in = n_in
         summary.seconds = time.perf_counter() - t0
         return summary
+
+
+def _intact(out: Path, manifest: dict) -> bool:
+    """Every shard file of a finished run is there with the size it was written with (a truncated or
+    replaced shard makes the run rewrite them)."""
+    sizes = manifest.get("sizes")
+    if not isinstance(sizes, dict) or set(sizes) != set(manifest.get("files", [])):
+        return False
+    return all((out / f).is_file() and (out / f).stat().st_size == n for f, n in sizes.items())
 
 
 def _shard_field_docs() -> str:

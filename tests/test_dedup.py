@@ -144,11 +144,14 @@ def test_block_boundaries_do_not_change_decisions():
         assert d == ref, blocks
 
 
-def test_kept_embeddings_live_in_files_in_the_work_dir(tmp_path):
+def test_kept_embeddings_live_in_unlinked_files_in_the_work_dir(tmp_path):
+    import os
+
     with KeepFirst(len(WORDS), 0.85, 4, work_dir=str(tmp_path)) as index:
         index.decide(bow([A, B, D]))  # A and D are kept
-        files = {p.name: p.stat().st_size for p in tmp_path.glob("dedup-*/*")}
-        assert files == {"pooled.f32": 2 * 40 * 4, "tokens.f32": (8 + 8) * (40 + 1) * 4}  # per token: weight, D
+        assert not list(tmp_path.iterdir())  # open but unlinked: a killed run leaves nothing behind
+        sizes = {name: os.fstat(spill._fd).st_size for name, spill in (("pooled", index._pooled), ("tokens", index._tokens))}
+        assert sizes == {"pooled": 2 * 40 * 4, "tokens": (8 + 8) * (40 + 1) * 4}  # per token: weight, D
         # what was spilled reads back as it was written
         tok = np.empty((8, 40), np.float32)
         w = np.empty(8, np.float32)

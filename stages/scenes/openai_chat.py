@@ -207,7 +207,6 @@ class OpenAIChat:
                     self.stats["retried"] += 1
             wait = None
             try:
-                t0 = time.perf_counter()
                 with self._lock:
                     self.stats["sent"] += 1
                 response = self._client.post(self.path, json=body)
@@ -221,10 +220,12 @@ class OpenAIChat:
                     except ValueError as exc:  # includes a body that is not JSON
                         last = f"HTTP 200 with an unreadable body ({exc})"
                     else:
-                        if self.cache is not None:
+                        # a reply that repeats the key (an echoing proxy, a prompt-injected model) must not
+                        # carry it into the cache, the rejects ledger or the shards
+                        completion = Completion(self._blank(completion.text), completion.finish)
+                        if self.cache is not None:  # no timings: the same answers give the same bytes
                             self.cache.put(key, {"key": key, "sample_id": request.sample_id, "attempt": request.attempt,
-                                                 "request": body, "reply": completion.text, "finish": completion.finish,
-                                                 "seconds": round(time.perf_counter() - t0, 3)})
+                                                 "request": body, "reply": completion.text, "finish": completion.finish})
                         return completion
                 elif status in FATAL_STATUS:
                     raise LLMUnavailable(f"{p.base_url}{self.path}: HTTP {status} {self._brief(response)} "
@@ -240,10 +241,12 @@ class OpenAIChat:
         raise LLMUnavailable(f"{p.base_url}{self.path}: no answer for sample {request.sample_id} after "
                              f"{p.retries + 1} tries (last: {last}); answered requests are cached, rerun to resume")
 
+    def _blank(self, text: str) -> str:
+        return text.replace(self._secret, "***") if self._secret else text
+
     def _brief(self, response) -> str:
         """The start of an error body, for a message (servers put the reason there), the key blanked out."""
-        text = response.text.strip().replace("\n", " ")
-        return (text.replace(self._secret, "***") if self._secret else text)[:300]
+        return self._blank(response.text.strip().replace("\n", " "))[:300]
 
     def complete(self, requests: Sequence[Request]) -> list[Completion | RequestRefused]:
         if len(requests) <= 1 or self.params.concurrency == 1:
