@@ -150,16 +150,24 @@ def main() -> int:
                 return 1
         n_in = summary.n_in
         times[name]["n"] = n_in
+        # the runner's fixed cost: the same call with every chunk up to date (identity, manifests, plan)
+        times[name]["fixed"], _ = _timed(lambda: run_stage(make_stage(get_stage(name), params), data,
+                                                           out_dir=tmp / "runs" / "serial" / name, progress=False,
+                                                           executor=executors["serial"]))
 
-    print("\nper-stage throughput, one process (samples/s), and the runner against the bare loop")
-    print(f"  {'stage':8s} {'samples/s':>10s} {'runner s':>9s} {'bare s':>8s} {'overhead':>9s}")
-    for name in STAGES:
-        t = times[name]["serial"]
-        print(f"  {name:8s} {times[name]['n'] / t:10.1f} {t:9.2f} {bare[name]:8.2f} {t / bare[name] - 1:9.1%}")
     noop = NoopStage(NoopConfig(), RunParams(seed=0, chunk_size=64))
     t_noop, _ = _timed(lambda: run_stage(noop, tmp / "noop", progress=False))
-    print(f"  no-op stage: {NoopConfig.n} samples in {t_noop:.2f} s = {t_noop / NoopConfig.n * 1e6:.0f} us a sample "
-          f"(chunks of 64)")
+    per_sample = t_noop / NoopConfig.n
+    print(f"\nthe runner alone: a no-op stage, {NoopConfig.n} samples in chunks of 64: {per_sample * 1e6:.0f} us a "
+          "sample (fingerprints, accounting, Parquet writes, manifests)")
+    print("per-stage throughput in one process, and the runner's share of it: its fixed cost (a rerun with every")
+    print("chunk up to date) + the no-op cost per sample; 'vs bare' = runner / the bare process() loop - 1 (one run,")
+    print("so it carries the machine's noise)")
+    print(f"  {'stage':8s} {'samples/s':>10s} {'runner s':>9s} {'fixed s':>8s} {'share':>7s} {'bare s':>8s} {'vs bare':>8s}")
+    for name in STAGES:
+        t, n, fixed = times[name]["serial"], times[name]["n"], times[name]["fixed"]
+        share = (fixed + n * per_sample) / t
+        print(f"  {name:8s} {n / t:10.1f} {t:9.2f} {fixed:8.2f} {share:7.1%} {bare[name]:8.2f} {t / bare[name] - 1:8.1%}")
 
     print("\nexecutors on the same chunks (wall s; ratio = serial / this); outputs byte-identical")
     labels = list(executors)

@@ -241,10 +241,13 @@ def _pool_run(task: ChunkTask) -> dict:
 
 
 class LocalPoolExecutor(Executor):
-    """A pool of ``workers`` spawned processes on this machine.
+    """A pool of ``workers`` processes on this machine, each keeping its stage (and model) for all the
+    chunks it is given.
 
-    Spawned, not forked: a fork of a process that has started torch's or OpenMP's threads can hang. Each
-    worker imports the project once and keeps its stage (and model) for all the chunks it is given."""
+    Forked when that is safe (Linux, and this process runs no other thread: a fork copies only the
+    calling thread, so a lock another thread held would stay locked in the child forever), else spawned.
+    A forked worker starts at once with the project already imported; a spawned one imports it again
+    (a second or two each for torch and the stage)."""
 
     name = "local"
 
@@ -257,7 +260,7 @@ class LocalPoolExecutor(Executor):
 
         blob = stage_blob(stage)
         n = max(1, min(self.workers, len(tasks)))
-        with cf.ProcessPoolExecutor(n, mp_context=mp.get_context("spawn"), initializer=_pool_init,
+        with cf.ProcessPoolExecutor(n, mp_context=mp.get_context(start_method()), initializer=_pool_init,
                                     initargs=(blob, str(data_dir), str(out_dir))) as pool:
             futures = [pool.submit(_pool_run, t) for t in tasks]
             try:
@@ -267,6 +270,14 @@ class LocalPoolExecutor(Executor):
                 for f in futures:
                     f.cancel()
                 raise
+
+
+def start_method() -> str:
+    """``fork`` where a fork is safe (Linux, a single thread in this process), else ``spawn``."""
+    import sys
+    import threading
+
+    return "fork" if sys.platform == "linux" and threading.active_count() == 1 else "spawn"
 
 
 class RayExecutor(Executor):

@@ -455,4 +455,5 @@ def progress_bar(total: int | None, name: str, enabled: bool):
         return _NoBar()
     from tqdm import tqdm
 
+    tqdm.monitor_interval = 0  # no monitor thread: the local executor forks only a single-threaded process
     return tqdm(total=total, desc=name, unit="sample", file=sys.stderr, disable=None, leave=False, dynamic_ncols=True)
