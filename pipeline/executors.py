@@ -214,6 +214,9 @@ _WORKER: WorkerState | None = None
 
 def _pool_init(blob: bytes, data_dir: str, out_dir: str) -> None:
     global _WORKER
+    from pipeline.locks import close_inherited
+
+    close_inherited()  # forked: the run's workspace lock is the run's, not this worker's
     _exit_with_parent()
     _WORKER = make_worker_state(blob, data_dir, out_dir)
 

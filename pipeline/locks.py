@@ -24,6 +24,18 @@ from collections.abc import Iterator
 from pathlib import Path
 
 LOCK_NAME = ".lock"
+_HELD: set[int] = set()  # descriptors of the locks this process holds
+
+
+def close_inherited() -> None:
+    """In a forked child: close the copies of the parent's lock descriptors. The lock belongs to the run
+    (the parent); a child that kept a copy would keep the data directory locked after the run was killed."""
+    for fd in list(_HELD):
+        try:
+            os.close(fd)
+        except OSError:
+            pass
+    _HELD.clear()
 
 
 class WorkspaceBusy(RuntimeError):
@@ -61,6 +73,7 @@ def workspace_lock(data_dir: Path, what: str, wait: bool = False, poll_s: float 
                     print(f"waiting for {_holder(path)} to release {path} ...", file=sys.stderr)
                     waited = True
                 time.sleep(poll_s)
+        _HELD.add(fd)
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"pid {os.getpid()} ({what}, since {time.strftime('%Y-%m-%d %H:%M:%S')})\n".encode(), 0)
         try:
@@ -68,4 +81,5 @@ def workspace_lock(data_dir: Path, what: str, wait: bool = False, poll_s: float 
         finally:
             os.ftruncate(fd, 0)  # a finished run leaves an empty file (a killed one, its line: harmless)
     finally:
+        _HELD.discard(fd)
         os.close(fd)  # releases the lock; the file stays (removing it would race with a waiting run)

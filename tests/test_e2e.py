@@ -170,9 +170,9 @@ def test_kill_mid_stage_then_rerun_gives_the_uninterrupted_bytes(tmp_path, stage
            "--data", str(killed / "data"), "--no-progress"]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             env={**os.environ, "OMP_NUM_THREADS": "1"})
-    target = killed / "data" / stage / "chunk-00002.json"
+    out = killed / "data" / stage  # chunks may finish in any order (the local executor's pool)
     deadline = time.monotonic() + 120
-    while not target.exists() and proc.poll() is None and time.monotonic() < deadline:
+    while len(list(out.glob("chunk-*.json"))) < 3 and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.002)
     proc.send_signal(signal.SIGKILL)
     proc.wait()

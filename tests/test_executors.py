@@ -54,7 +54,7 @@ def test_local_pool_and_ray_write_the_serial_bytes(tmp_path, ray_local):
     assert ray_local.is_initialized()  # the Ray runs did run on Ray
     for stage in DAG[:-1]:
         serial = _tree(tmp_path / "serial" / "data" / stage)
-        assert len([k for k in serial if k.endswith(".json")]) == 4, stage  # 12 scenes in chunks of 3
+        assert len([k for k in serial if k.startswith("chunk-") and k.endswith(".json")]) == 4, stage  # 12 in chunks of 3
         for other in ("pool", "ray"):
             assert _tree(tmp_path / other / "data" / stage) == serial, (other, stage)
     shards = _tree(tmp_path / "serial" / "shards")
@@ -220,7 +220,7 @@ def test_a_killed_pool_run_leaves_no_workers_and_resumes_to_the_serial_bytes(tmp
     deadline = time.monotonic() + 180
     workers: list[int] = []
     while proc.poll() is None and time.monotonic() < deadline:
-        workers = [p for p in _children(proc.pid) if "spawn_main" in Path(f"/proc/{p}/cmdline").read_text()] or workers
+        workers = _children(proc.pid) or workers  # forked (or spawned) pool workers
         if len(list(first.parent.glob("chunk-*.json"))) >= 2 and len(workers) >= 2:
             break
         time.sleep(0.01)

@@ -46,8 +46,8 @@ import re
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
-import cv2
 import numpy as np
+from scipy import ndimage
 
 from pipeline.catalog import Catalog, CatalogObject
 from pipeline.config import require
@@ -127,8 +127,11 @@ def surface_depth(width: int, height: int, params: DepthParams, tilt_deg: float 
 def _part_height(mask: np.ndarray, round_: bool, handle: bool, mm_px: float, params: DepthParams) -> np.ndarray:
     """Height (mm, float64, same shape as ``mask``) of one part over its own full footprint ``mask``
     (bool); 0 outside it."""
-    padded = np.pad(mask, 1).astype(np.uint8)  # the distance is to the nearest pixel outside the part
-    d = cv2.distanceTransform(padded, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)[1:-1, 1:-1].astype(np.float64)
+    # the exact Euclidean distance to the nearest pixel outside the part. scipy's, not OpenCV's: the bytes
+    # of cv2.distanceTransform(DIST_MASK_PRECISE) changed with OpenCV's thread count and with whether torch
+    # was imported in the process, so the same params gave other depth bytes in another process
+    padded = np.pad(mask, 1)
+    d = ndimage.distance_transform_edt(padded)[1:-1, 1:-1]
     dmax = float(d.max())
     if dmax <= 0.0:
         return np.zeros(mask.shape, np.float64)
