@@ -337,7 +337,9 @@ def sigkill_trial(ref: Reference, stage: str, seed: int, work: Path, window: tup
     r = subprocess.run(stage_cmd(stage), cwd=run, env=cli_env(tmp), capture_output=True, text=True, timeout=timeout)
     trial.rerun_rc, trial.rerun_err = r.returncode, r.stderr[-2000:]
     trial.diff = differences(run, ref.expected(stage))
-    trial.scratch_left = sorted(p.name for p in tmp.iterdir()) if tmp.is_dir() else []
+    # torch's own compile cache (torchinductor_<user>) is not the pipeline's scratch
+    trial.scratch_left = sorted(p.name for p in tmp.iterdir() if not p.name.startswith("torchinductor_")) \
+        if tmp.is_dir() else []
     trial.seconds = time.perf_counter() - t_start
     return trial
 

@@ -235,7 +235,7 @@ def main() -> None:
     print(f"  {'stage':20s} {'bare s':>8s} {'stage s':>8s} {'ratio':>6s} {'bare img/s':>11s} {'stage img/s':>12s}")
     for name, bare_s, stage_s in results:
         print(f"  {name:20s} {bare_s:8.2f} {stage_s:8.2f} {stage_s / bare_s:6.2f} {n / bare_s:11.1f} {n / stage_s:12.1f}")
-    print(json.dumps({name: {"bare_s": round(b, 3), "stage_s": round(s, 3), "ratio": round(s / b, 3)}
+    print(json.dumps({name: {"bare_s": round(b, 6), "stage_s": round(s, 6), "ratio": round(s / b, 3)}
                       for name, b, s in results}))
 
 
