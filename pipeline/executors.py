@@ -150,12 +150,17 @@ class WorkerState:
     data_dir: Path
     out_dir: Path
 
-    def run(self, task: ChunkTask) -> dict:
+    def compute(self, task: ChunkTask) -> dict:
+        """Read the chunk's input (unless the task carries it), compute and write it; its manifest."""
         from pipeline.runner import compute_chunk, load_chunk_rows
 
         rows = task.rows if task.rows is not None else load_chunk_rows(self.stage, self.data_dir, task.k)
+        return compute_chunk(self.stage, self.data_dir, self.out_dir, task.k, task.fingerprint, rows, task.earlier)
+
+    def run(self, task: ChunkTask) -> dict:
+        """:meth:`compute` in a worker: an exception that cannot cross processes comes back as ChunkFailed."""
         try:
-            return compute_chunk(self.stage, self.data_dir, self.out_dir, task.k, task.fingerprint, rows)
+            return self.compute(task)
         except BaseException as exc:
             raise _portable(exc, self.stage.name, task.k) from None
 
@@ -202,11 +207,9 @@ class SerialExecutor(Executor):
     name = "serial"
 
     def map(self, stage, data_dir, out_dir, tasks):
-        from pipeline.runner import compute_chunk, load_chunk_rows
-
+        state = WorkerState(stage, Path(data_dir), Path(out_dir))
         for task in tasks:
-            rows = task.rows if task.rows is not None else load_chunk_rows(stage, Path(data_dir), task.k)
-            yield compute_chunk(stage, Path(data_dir), Path(out_dir), task.k, task.fingerprint, rows, task.earlier)
+            yield state.compute(task)
 
 
 _WORKER: WorkerState | None = None
