@@ -14,7 +14,6 @@ import errno
 import importlib.util
 import json
 import os
-import re
 import shutil
 import signal
 import subprocess
@@ -87,17 +86,11 @@ def test_the_reference_run_is_complete_and_consistent(ref):
 
 # --- SIGKILL at a random point, then rerun ---------------------------------------------------------------
 
-# A kill in the middle of a shard write leaves that write's temp file behind for good: a known bug, pinned
-# deterministically by test_a_stray_shard_temp_file_is_removed; every other difference fails the kill tests.
-KNOWN_STRAYS = {"shard": re.compile(r"^extra shards/(data/)?\.\.tmp-")}
-
-
 def _kill_and_rerun(ref, stage, seed, tmp_path):
     t = bf.sigkill_trial(ref, stage, seed, tmp_path, after_first=(0.0, 0.25))
     assert t.violations == [], f"{t.detail}: committed chunks over missing or partial data: {t.violations}"
     assert t.rerun_rc == 0, t.rerun_err
-    diff = [d for d in t.diff if not (stage in KNOWN_STRAYS and KNOWN_STRAYS[stage].match(d))]
-    assert diff == [], f"{t.detail}: the rerun differs from the uninterrupted run: {diff[:8]}"
+    assert t.diff == [], f"{t.detail}: the rerun differs from the uninterrupted run: {t.diff[:8]}"
     return t
 
 
@@ -421,8 +414,9 @@ def test_a_truncated_shard_is_rewritten(ref, tmp_path):
 def test_a_stray_shard_temp_file_is_removed(ref, tmp_path):
     run = tmp_path / "run"
     bf.copy_state(ref, "shard", run)
-    folder = run / next(p for p in ref.outputs("shard") if p.endswith(".parquet") and "/" in p).rsplit("/", 1)[0]
-    folder.mkdir(parents=True)
+    folder = run / "shards" / "data"  # where the shard files are written (not the stage's chunk folder)
+    assert any(p.startswith("shards/data/") and p.endswith(".parquet") for p in ref.outputs("shard"))
+    folder.mkdir(parents=True, exist_ok=True)
     (folder / "..tmp-base-00000.parquet.tmp-4242").write_bytes(b"PAR1" + bytes(1000))  # what a kill leaves
     r = subprocess.run(bf.stage_cmd("shard"), cwd=run, env=bf.cli_env(tmp_path / "tmp"), capture_output=True,
                        text=True, timeout=300)
