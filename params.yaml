@@ -194,6 +194,7 @@ evaluate:               # base-to-new grasp success, target given (python -m pip
   weights: [models/graspnet/graspnet.safetensors]
   baselines: true       # also min_area_rect and antipodal
   teacher_per_part: [16, 6]  # teacher densities (antipodal candidates per part), the first the headline
+  max_images: 2000      # per split (the first in shard order); null = all. Bounds the stage's time at scale
 
 report:
   metrics: metrics.json

@@ -90,6 +90,7 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--shards", help="shard directory (default: evaluate.shards)")
     v.add_argument("--split", nargs="+", default=["base", "new"], choices=["base", "new"])
     v.add_argument("--limit", type=int, help="only the first N images")
+    v.add_argument("--max-images", type=int, help="only the first N images of each split (default: all)")
     v.add_argument("--no-baselines", action="store_true", help="skip min_area_rect and antipodal")
     v.add_argument("--teacher-per-part", type=int, nargs="+",
                    help="teacher densities, the first the headline (default: evaluate.teacher_per_part)")
@@ -176,12 +177,15 @@ def _eval_grasps(args: argparse.Namespace, params: dict) -> int:
     shards = Path(args.shards or stage.config.shards)
     if args.limit is not None and args.limit < 1:
         raise ConfigError(f"--limit must be >= 1, got {args.limit}")
+    if args.max_images is not None and args.max_images < 1:
+        raise ConfigError(f"--max-images must be >= 1, got {args.max_images}")
     _threads()
     try:
         result = run_evaluation(shards, weights, stage.run.seed, stage.sections["grasp"], stage.sections["filter"],
                                 baselines=not args.no_baselines, limit=args.limit, splits=args.split,
                                 progress=not args.no_progress,
-                                teacher_per_part=args.teacher_per_part or stage.config.teacher_per_part)
+                                teacher_per_part=args.teacher_per_part or stage.config.teacher_per_part,
+                                max_images=args.max_images)
     except (FileNotFoundError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1

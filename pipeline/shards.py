@@ -45,6 +45,9 @@ def shard_files(root: Path, splits: Iterable[str] = SPLITS) -> list[Path]:
 
 
 def shard_rows(root: Path, splits: Iterable[str] = SPLITS) -> Iterator[dict]:
-    """Rows of every shard file of the given splits, in file order."""
+    """Rows of every shard file of the given splits, in file order, read a row group at a time (a shard
+    holds up to ``shard.max_bytes`` of images; a reader that stops early reads no more of it)."""
     for f in shard_files(root, splits):
-        yield from pq.read_table(f).to_pylist()
+        pf = pq.ParquetFile(f)
+        for i in range(pf.num_row_groups):
+            yield from pf.read_row_group(i).to_pylist()

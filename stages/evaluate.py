@@ -6,6 +6,11 @@ shards the shard stage wrote, for each weights file in ``evaluate.weights`` and,
 ``grasp.antipodal`` and ``filter`` sections, as the grasp and filter stages do. The result goes to
 ``<data>/evaluate/grasp_eval.json``; the report stage copies it into ``metrics.json``. The same result is
 printed by ``python -m pipeline eval-grasps``, which takes any weights on any shards.
+
+The stage scores the first ``evaluate.max_images`` images of each split (2,000 by default), so its cost
+stops growing with the run: it takes about 0.11 s an image on one core (`bench/bench_scale.py`, 1,000
+scenes), which is 30 hours for a million images and 7 minutes for the capped 4,000. At about three objects
+an image, 2,000 images put the standard error of a success rate near 0.8, sqrt(p (1 - p) / n), below 0.01.
 """
 
 from __future__ import annotations
@@ -29,8 +34,11 @@ class EvaluateConfig:
     weights: tuple[str, ...] = ("models/graspnet/graspnet.safetensors",)
     baselines: bool = True
     teacher_per_part: tuple[int, ...] = (16, 6)  # teacher densities; the first is the headline
+    max_images: int | None = 2000  # per split, the first in shard order; None = all
 
     def __post_init__(self) -> None:
+        require(self.max_images is None or self.max_images >= 1, "max_images",
+                f"must be >= 1 (or null for all), got {self.max_images}")
         require(len(set(self.weights)) == len(self.weights), "weights", "lists a file twice")
         require(len(self.teacher_per_part) >= 1 and all(1 <= d <= 1000 for d in self.teacher_per_part),
                 "teacher_per_part", "needs one or more values in [1, 1000]")
@@ -38,9 +46,10 @@ class EvaluateConfig:
 
 def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config, baselines: bool = True,
                    limit: int | None = None, splits=("base", "new"), progress: bool = True,
-                   teacher_per_part=(16, 6)) -> dict:
-    """Load the methods and score them on the shards (what the stage and ``eval-grasps`` both run)."""
-    from itertools import islice
+                   teacher_per_part=(16, 6), max_images: int | None = None) -> dict:
+    """Load the methods and score them on the shards (what the stage and ``eval-grasps`` both run):
+    the first ``max_images`` images of each split (None: all), then the first ``limit`` of those."""
+    from itertools import chain, islice
 
     from pipeline.shards import shard_rows
     from pipeline.runner import progress_bar
@@ -52,7 +61,7 @@ def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config
     if missing:
         raise FileNotFoundError(f"evaluate: weights not found: {', '.join(missing)}")
     methods = load_methods(paths, grasp_config.antipodal, seed, baselines)
-    rows = shard_rows(Path(shards), splits)
+    rows = chain.from_iterable(islice(shard_rows(Path(shards), [s]), max_images) for s in splits)
     if limit is not None:
         rows = islice(rows, limit)
     bar = progress_bar(limit, "evaluate", enabled=progress)
@@ -95,7 +104,8 @@ class EvaluateStage(Stage):
         else:
             result = run_evaluation(Path(self.config.shards), self.config.weights, self.run.seed, self.sections["grasp"],
                                     self.sections["filter"], self.config.baselines, limit=selection.limit,
-                                    progress=progress, teacher_per_part=self.config.teacher_per_part)
+                                    progress=progress, teacher_per_part=self.config.teacher_per_part,
+                                    max_images=self.config.max_images)
             write_json({"fingerprint": fp, "config": asdict(self.config), **result}, path)
             summary.chunks = 1
         result = json.loads(path.read_text())

@@ -686,6 +686,8 @@ CASES = [
     _p(params_case({"evaluate": {"baseline": True}}, "evaluate.baseline: unknown key"), "params-evaluate-unknown-key"),
     _p(params_case({"evaluate": {"teacher_per_part": [0]}}, "evaluate.teacher_per_part: needs one or more values in [1, 1000]"),
        "params-evaluate-out-of-range"),
+    _p(params_case({"evaluate": {"max_images": 0}}, "evaluate.max_images: must be >= 1 (or null for all), got 0"),
+       "params-evaluate-max-images"),
     _p(params_case({"report": {"metric": "m.json"}}, "report.metric: unknown key"), "params-report-unknown-key"),
     _p(params_case({"report": {"metrics": ""}}, "report.metrics: must be a file path, got ''"),
        "params-report-out-of-range"),

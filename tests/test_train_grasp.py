@@ -166,3 +166,20 @@ def test_eval_grasps_command_prints_every_method(tiny, capsys):
         assert r["images"] == result["objects"]["images"]
         assert all(v is None or 0.0 <= v <= 1.0 for v in (r["base"], r["new"], r["H"], r["scene"]))
     assert main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", str(tiny / "nope.safetensors")]) == 1
+
+
+def test_max_images_takes_the_first_images_of_each_split(tiny):
+    """``max_images`` caps each split (the stage's bound at scale), not the two together."""
+    import pyarrow.parquet as pq
+
+    from pipeline.shards import shard_files
+
+    per_split = {s: sum(pq.ParquetFile(f).metadata.num_rows for f in shard_files(tiny / "shards", [s]))
+                 for s in ("base", "new")}
+    assert min(per_split.values()) >= 2, per_split  # the tiny run has both splits
+    out_json = tiny / "eval-capped.json"
+    rc = main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", "--max-images", "2",
+               "--teacher-per-part", "6", "--json", str(out_json), "--no-progress"])
+    assert rc == 0
+    assert json.loads(out_json.read_text())["objects"]["rows"] == 4  # 2 base + 2 new, of the 12 rows
+    assert main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", "--max-images", "0"]) == 2
