@@ -5,11 +5,12 @@ Prints, on an offline DAG of ``--scenes`` template scenes in chunks of ``--chunk
 - the runner's overhead: each of those stages through ``run_stage`` against the bare loop (the stage's
   own ``process`` over the same chunks, outputs discarded), and a no-op stage's cost per sample;
 - ``local`` with 1 worker against a pool of every core, and ``local`` against ``ray``, on the same chunks,
-  with the outputs checked byte-identical;
+  with the outputs checked byte-identical: each ``--repeats`` times, taking turns, and the median of the
+  ratios with their range (on a shared machine one pair of runs can land anywhere from 1.3x to 2.3x);
 - shard read speed: pyarrow ``read_table`` against ``datasets`` (``load_dataset`` cold and warm, and
   iterating rows with images decoded).
 
-    OMP_NUM_THREADS=1 .venv/bin/python bench/bench_executors.py [--scenes 256] [--chunk 16] [--no-ray]
+    OMP_NUM_THREADS=1 .venv/bin/python bench/bench_executors.py [--scenes 256] [--chunk 16] [--repeats 3] [--no-ray]
 
 Every figure is wall time on this machine at the moment of the run; compare ratios, not absolute times.
 """
@@ -20,6 +21,7 @@ import argparse
 import dataclasses
 import os
 import shutil
+import statistics
 import sys
 import tempfile
 import time
@@ -117,6 +119,7 @@ def main() -> int:
     ap.add_argument("--scenes", type=int, default=256)
     ap.add_argument("--chunk", type=int, default=16)
     ap.add_argument("--no-ray", action="store_true")
+    ap.add_argument("--repeats", type=int, default=3, help="runs of each executor per stage, taking turns")
     ap.add_argument("--keep", action="store_true", help="keep the temp directory")
     args = ap.parse_args()
     cores = available_cores()
@@ -130,26 +133,40 @@ def main() -> int:
     executors = {"serial": ExecutorParams(workers=1), f"local x{cores}": ExecutorParams(workers=cores)}
     if not args.no_ray:
         executors[f"ray x{cores}"] = ExecutorParams(backend="ray", workers=cores, ray=RayParams(object_store_mb=256))
-    times: dict[str, dict[str, float]] = {}
+    # Two phases, every stage in each: serial and local taking turns, then serial and Ray taking turns. Ray goes
+    # last because its driver leaves threads running in this process, after which the local pool must spawn its
+    # workers (a fork is unsafe) and each of them imports everything again.
+    phases = [["serial", f"local x{cores}"]] + ([["serial", f"ray x{cores}"]] if not args.no_ray else [])
+    runs: dict[str, dict[str, list[float]]] = {name: {label: [] for label in executors} for name in STAGES}
+    ratios: dict[str, dict[str, list[float]]] = {name: {label: [] for label in executors} for name in STAGES}
+    references: dict[str, dict[str, bytes]] = {}
+    times: dict[str, dict[str, float]] = {name: {} for name in STAGES}
     bare: dict[str, float] = {}
+    for phase in phases:
+        for name in STAGES:
+            if name not in bare:
+                bare[name] = bare_loop(make_stage(get_stage(name), params), data)
+            for _ in range(args.repeats):  # executors take turns, so the machine's drift hits each alike
+                for label in phase:
+                    out = tmp / "runs" / label.replace(" ", "_") / name
+                    shutil.rmtree(out, ignore_errors=True)
+                    seconds, summary = _timed(lambda: run_stage(make_stage(get_stage(name), params), data,
+                                                                 out_dir=out, progress=False,
+                                                                 executor=executors[label]))
+                    runs[name][label].append(seconds)
+                    got = _tree(out)
+                    if name not in references:
+                        references[name] = got
+                        shutil.copytree(out, data / name, dirs_exist_ok=True)  # the next stage's input
+                    elif got != references[name]:
+                        print(f"  !! {name} on {label}: bytes differ from the serial run")
+                        return 1
+                ratios[name][phase[1]].append(runs[name]["serial"][-1] / runs[name][phase[1]][-1])
+            times[name]["n"] = summary.n_in
     for name in STAGES:
-        times[name] = {}
-        bare[name] = bare_loop(make_stage(get_stage(name), params), data)
-        reference = None
-        for label, ex in executors.items():
-            out = tmp / "runs" / label.replace(" ", "_") / name
-            seconds, summary = _timed(lambda: run_stage(make_stage(get_stage(name), params), data, out_dir=out,
-                                                         progress=False, executor=ex))
-            times[name][label] = seconds
-            got = _tree(out)
-            if reference is None:
-                reference = got
-                shutil.copytree(out, data / name, dirs_exist_ok=True)  # the next stage's input
-            elif got != reference:
-                print(f"  !! {name} on {label}: bytes differ from the serial run")
-                return 1
-        n_in = summary.n_in
-        times[name]["n"] = n_in
+        ratios[name]["serial"] = [1.0]
+        for label in executors:
+            times[name][label] = statistics.median(runs[name][label])
         # the runner's fixed cost: the same call with every chunk up to date (identity, manifests, plan)
         times[name]["fixed"], _ = _timed(lambda: run_stage(make_stage(get_stage(name), params), data,
                                                            out_dir=tmp / "runs" / "serial" / name, progress=False,
@@ -169,14 +186,20 @@ def main() -> int:
         share = (fixed + n * per_sample) / t
         print(f"  {name:8s} {n / t:10.1f} {t:9.2f} {fixed:8.2f} {share:7.1%} {bare[name]:8.2f} {t / bare[name] - 1:8.1%}")
 
-    print("\nexecutors on the same chunks (wall s; ratio = serial / this); outputs byte-identical")
+    print(f"\nexecutors on the same chunks, {args.repeats} runs each taking turns with a serial run (median wall s; "
+          "ratio = serial / this: the median of the pairs' ratios and their range); outputs byte-identical")
     labels = list(executors)
-    print(f"  {'stage':8s} " + " ".join(f"{lab:>12s} {'ratio':>6s}" for lab in labels))
+    print(f"  {'stage':8s} " + " ".join(f"{lab:>12s} {'ratio':>6s} {'range':>11s}" for lab in labels))
     for name in STAGES:
         row = times[name]
-        print(f"  {name:8s} " + " ".join(f"{row[lab]:12.2f} {row['serial'] / row[lab]:6.2f}" for lab in labels))
-    total = {lab: sum(times[n][lab] for n in STAGES) for lab in labels}
-    print(f"  {'4 stages':8s} " + " ".join(f"{total[lab]:12.2f} {total['serial'] / total[lab]:6.2f}" for lab in labels))
+        cells = []
+        for lab in labels:
+            r = ratios[name][lab]
+            cells.append(f"{row[lab]:12.2f} {statistics.median(r):6.2f} {min(r):5.2f}-{max(r):<5.2f}")
+        print(f"  {name:8s} " + " ".join(cells))
+    total = {lab: sum(times[n][lab] for n in STAGES) for lab in labels}  # serial: the median of all its runs
+    print(f"  {'4 stages':8s} " + " ".join(f"{total[lab]:12.2f} {total['serial'] / total[lab]:6.2f} {'':11s}"
+                                          for lab in labels))
 
     run_stage(make_stage(get_stage("split"), params), data, progress=False)
     stage = make_stage(get_stage("shard"), params)

@@ -252,7 +252,8 @@ class LocalPoolExecutor(Executor):
 
     Forked when that is safe (Linux, and this process runs no other thread: a fork copies only the
     calling thread, so a lock another thread held would stay locked in the child forever), else spawned.
-    A forked worker starts at once with the project already imported; a spawned one imports it again
+    A forked worker starts at once with the project already imported, and with what the stage's
+    :meth:`~pipeline.runner.Stage.preload` imports (torch, for a model); a spawned one imports it all again
     (a second or two each for torch and the stage)."""
 
     name = "local"
@@ -266,6 +267,8 @@ class LocalPoolExecutor(Executor):
 
         blob = stage_blob(stage)
         n = max(1, min(self.workers, len(tasks)))
+        if start_method() == "fork":
+            stage.preload()  # forked workers inherit what it imports (it may start a thread: checked again below)
         with cf.ProcessPoolExecutor(n, mp_context=mp.get_context(start_method()), initializer=_pool_init,
                                     initargs=(blob, str(data_dir), str(out_dir))) as pool:
             futures = [pool.submit(_pool_run, t) for t in tasks]

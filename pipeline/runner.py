@@ -110,6 +110,15 @@ class Stage:
     def setup(self) -> None:
         """Heavy initialisation (models, catalogs); called once, before the first chunk that is computed."""
 
+    def preload(self) -> None:
+        """Import what computing a chunk imports on first use, building nothing. The local pool calls this
+        before it forks its workers, so they inherit the modules instead of each importing them again:
+        pyarrow's pandas shim (0.2 s, on the first ``Table.from_pylist``) and, for a stage with a model,
+        torch (1 s), against 2-4 s of work per worker in a short stage. Override to add a stage's own."""
+        pa.Table.from_pylist([], schema=self.schema)
+        if self.uses_model:
+            import torch  # noqa: F401
+
     def source_rows(self) -> list[dict]:
         """For a source stage (no upstream): the rows ``{"id", "index"}`` of the whole run."""
         raise NotImplementedError

@@ -8,9 +8,10 @@ shards the shard stage wrote, for each weights file in ``evaluate.weights`` and,
 printed by ``python -m pipeline eval-grasps``, which takes any weights on any shards.
 
 The stage scores the first ``evaluate.max_images`` images of each split (2,000 by default), so its cost
-stops growing with the run: it takes about 0.11 s an image on one core (`bench/bench_scale.py`, 1,000
-scenes), which is 30 hours for a million images and 7 minutes for the capped 4,000. At about three objects
-an image, 2,000 images put the standard error of a success rate near 0.8, sqrt(p (1 - p) / n), below 0.01.
+stops growing with the run: it takes 0.11-0.14 s an image on one core (`bench/bench_scale.py`, 1,000
+and 10,000 scenes), which is 30-38 hours for a million images and 7-9 minutes for the capped 4,000. At
+about three objects an image, 2,000 images put the standard error of a success rate near 0.8,
+sqrt(p (1 - p) / n), below 0.01.
 """
 
 from __future__ import annotations

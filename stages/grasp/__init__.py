@@ -201,6 +201,14 @@ class GraspStage(Stage):
             ident["weights"] = file_digest(path) if path.exists() else f"missing: {path}"
         return ident
 
+    def preload(self) -> None:
+        super().preload()
+        if self.uses_model:
+            import stages.grasp.predict  # noqa: F401  (with the net: safetensors, scipy)
+            import stages.grasp.weights  # noqa: F401
+        else:
+            import stages.grasp.antipodal  # noqa: F401
+
     def setup(self) -> None:
         self.backend = BACKENDS.create(self.config.backend, self.config)
 
