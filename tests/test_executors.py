@@ -237,3 +237,36 @@ def test_a_killed_pool_run_leaves_no_workers_and_resumes_to_the_serial_bytes(tmp
     assert main(["--params", str(params), "run", "render", "--data", str(tmp_path / "b"), "--no-progress",
                  "--workers", "1"]) == 0
     assert _tree(tmp_path / "a" / "render") == _tree(tmp_path / "b" / "render")
+
+
+@pytest.mark.parametrize("backend, imported, absent", [
+    ("grconvnet", ["torch", "stages.grasp.predict", "pandas"], []),
+    ("antipodal", ["stages.grasp.antipodal", "pandas"], ["torch"]),
+])
+def test_preload_imports_what_a_chunk_needs_and_builds_nothing(backend, imported, absent):
+    """What the local pool does before it forks: in a fresh interpreter, so nothing was imported before."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, pickle\n"
+        "from pipeline.runner import make_stage\n"
+        "from pipeline.executors import stage_blob\n"
+        "from stages import get_stage\n"
+        f"before = {{m: m in sys.modules for m in {imported + absent!r}}}\n"
+        f"stage = make_stage(get_stage('grasp'), {{'grasp': {{'backend': {backend!r}}}}})\n"
+        "stage.preload()\n"
+        "stage_blob(stage)  # still sendable: preload sets nothing up\n"
+        "print(pickle.dumps((before, {m: m in sys.modules for m in before}, stage._ready)).hex())\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], cwd=Path(__file__).resolve().parents[1], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stderr[-2000:]
+    import pickle
+
+    before, after, ready = pickle.loads(bytes.fromhex(r.stdout.strip().splitlines()[-1]))
+    assert not ready
+    for m in imported:
+        assert not before[m] and after[m], m  # imported by preload, not by the imports of the stage module
+    for m in absent:
+        assert not after[m], m
