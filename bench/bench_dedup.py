@@ -18,6 +18,7 @@ threshold and some above.
    ``--k``: recall (all-pairs drops found with the same match) and precision (drops that all-pairs makes
    with the same match). Exit status 1 if the F1 check or a target (recall, precision >= 0.99 at the
    default k; 100k: <= 15 min, <= 4 GB) fails.
+3. ``--tiles``: the retrieval's tile products in GFLOP/s and what they would take for a million scenes.
 """
 
 from __future__ import annotations
@@ -109,6 +110,27 @@ def agreement(found: dict, ref: dict) -> tuple[float, float, float]:
     return recall, precision, diff
 
 
+def tile_rates(blocks=(64, 1024, 4096), dims: int = 384, seconds: float = 2.0) -> list[str]:
+    """The retrieval's matrix product (a block of B pooled vectors against a tile of kept ones, as
+    ``stages.dedup`` sizes it) in GFLOP/s on this process's threads, and what the N^2/2 products of a
+    million all-kept scenes would take at that rate (the top-k selection over them comes on top)."""
+    from stages.dedup import _TILE_ELEMENTS
+
+    rng = np.random.default_rng(0)
+    lines = ["", f"retrieval tiles ({dims} dims, {_TILE_ELEMENTS:,d} cosines a tile)",
+             f"  {'block':>6} {'tile':>8} {'GFLOP/s':>8} {'1M scenes, h':>13}"]
+    for b in blocks:
+        t = _TILE_ELEMENTS // b
+        q, kept = rng.random((b, dims), dtype=np.float32), rng.random((dims, t), dtype=np.float32)
+        n, t0 = 0, time.perf_counter()
+        while time.perf_counter() - t0 < seconds:
+            q @ kept
+            n += 1
+        rate = 2 * b * t * dims * n / (time.perf_counter() - t0)
+        lines.append(f"  {b:6d} {t:8d} {rate / 1e9:8.0f} {1e12 / 2 * dims * 2 / rate / 3600:13.2f}")
+    return lines
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=100_000, help="scenes of the scale run (0: skip it)")
@@ -118,6 +140,7 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=2, help="encoder processes of the scale run")
     ap.add_argument("--block", type=int, default=4096, help="block size (scenes decided together)")
     ap.add_argument("--dup", type=float, default=0.1, help="share of planted near-copies")
+    ap.add_argument("--tiles", action="store_true", help="also time the retrieval's tile products")
     ap.add_argument("--threshold", type=float, default=DedupConfig.threshold)
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
@@ -185,6 +208,8 @@ def main(argv=None) -> int:
                 ok &= recall >= 0.99 and precision >= 0.99
             lines.append(f"  {k:4d} {recall:8.4f} {precision:10.4f} {diff:10.1e} {stats['exact_pairs']:12,d} "
                          f"{args.ref ** 2:12,d} {stats['exact_pairs'] / args.ref ** 2:10.2e} {dt:6.1f}")
+    if args.tiles:
+        lines += tile_rates()
     print("\n".join(lines))
     return 0 if ok else 1
 
