@@ -249,7 +249,7 @@ def test_preload_imports_what_a_chunk_needs_and_builds_nothing(backend, imported
     import sys
 
     code = (
-        "import sys, pickle\n"
+        "import json, sys\n"
         "from pipeline.runner import make_stage\n"
         "from pipeline.executors import stage_blob\n"
         "from stages import get_stage\n"
@@ -257,14 +257,12 @@ def test_preload_imports_what_a_chunk_needs_and_builds_nothing(backend, imported
         f"stage = make_stage(get_stage('grasp'), {{'grasp': {{'backend': {backend!r}}}}})\n"
         "stage.preload()\n"
         "stage_blob(stage)  # still sendable: preload sets nothing up\n"
-        "print(pickle.dumps((before, {m: m in sys.modules for m in before}, stage._ready)).hex())\n"
+        "print(json.dumps([before, {m: m in sys.modules for m in before}, stage._ready]))\n"
     )
     r = subprocess.run([sys.executable, "-c", code], cwd=Path(__file__).resolve().parents[1], capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 0, r.stderr[-2000:]
-    import pickle
-
-    before, after, ready = pickle.loads(bytes.fromhex(r.stdout.strip().splitlines()[-1]))
+    before, after, ready = json.loads(r.stdout.strip().splitlines()[-1])
     assert not ready
     for m in imported:
         assert not before[m] and after[m], m  # imported by preload, not by the imports of the stage module
