@@ -36,7 +36,7 @@ import pyarrow as pa  # noqa: E402
 
 from pipeline.config import RunParams  # noqa: E402
 from pipeline.executors import ExecutorParams, RayParams, available_cores  # noqa: E402
-from pipeline.runner import ChunkContext, Selection, Stage, make_stage, run_stage  # noqa: E402
+from pipeline.runner import ChunkContext, Stage, make_stage, run_stage  # noqa: E402
 from pipeline.store import ChunkStore  # noqa: E402
 from stages import get_stage  # noqa: E402
 
@@ -202,8 +202,7 @@ def main() -> int:
                                           for lab in labels))
 
     run_stage(make_stage(get_stage("split"), params), data, progress=False)
-    stage = make_stage(get_stage("shard"), params)
-    stage.run_sink(data, None, Selection(), progress=False)
+    run_stage(make_stage(get_stage("shard"), params), data, progress=False)
     r = shard_reads(tmp / "shards", tmp)
     print(f"\nshard reads: {r['rows']} rows")
     for key in ("pyarrow_read", "pyarrow_read_decode", "datasets_cold", "datasets_warm", "datasets_iter_decode"):

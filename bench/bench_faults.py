@@ -205,6 +205,42 @@ def differences(root: Path, expected: dict[str, str]) -> list[str]:
 
 # --- what a kill may leave: committed chunks must be whole ---------------------------------------------------
 
+def _sink_violations(root: Path, stage: str) -> list[str]:
+    """A sink's committed records (``outputs.json``; the shard stage's per-file records too) over files
+    that are missing, of another size or, for shards, unreadable or holding other counts."""
+    import pyarrow.parquet as pq
+
+    bad: list[str] = []
+    ledger = root / "data" / stage
+    out = {"shard": root / "shards", "evaluate": ledger, "report": root}.get(stage)
+    if out is None:
+        return bad
+    for rpath in sorted((ledger / "files").glob("*.json")) if stage == "shard" else []:
+        rec = json.loads(rpath.read_text())
+        f = out / "data" / f"{rpath.stem}.parquet"
+        if not f.is_file() or f.stat().st_size != rec["bytes"]:
+            bad.append(f"{rpath} commits {f.name}, which is missing or not of {rec['bytes']} bytes")
+    rpath = ledger / "outputs.json"
+    if not rpath.exists():
+        return bad
+    rec = json.loads(rpath.read_text())
+    rows = 0
+    for name, size in rec["files"].items():
+        f = out / name
+        if not f.is_file() or f.stat().st_size != size:
+            bad.append(f"{rpath} commits {name}, which is missing or not of {size} bytes")
+        elif stage == "shard" and name.endswith(".parquet"):
+            try:
+                rows += pq.ParquetFile(f).metadata.num_rows
+            except Exception as exc:  # noqa: BLE001
+                bad.append(f"{rpath} commits shard {name}, which is unreadable ({type(exc).__name__}: {exc})")
+    if stage == "shard" and rows != rec["n_out"]:
+        bad.append(f"{rpath}: the shards hold {rows} rows, the record says {rec['n_out']}")
+    if stage == "shard" and "README.md" not in rec["files"]:
+        bad.append(f"{rpath}: the dataset card is not among the files")
+    return bad
+
+
 def committed_violations(root: Path, stage: str) -> list[str]:
     """Committed outputs of ``stage`` under run folder ``root`` whose data is missing, unreadable or
     disagrees with the manifest's counts. Reads the files with pyarrow directly (not through the store)."""
@@ -235,19 +271,9 @@ def committed_violations(root: Path, stage: str) -> list[str]:
                 want = manifest["n_rejected"] + sum(manifest.get("item_reasons", {}).values())
                 if tables["rejects"].num_rows != want:
                     bad.append(f"{base}.rejects.parquet has {tables['rejects'].num_rows} rows, manifest says {want}")
-            if stage == "shard":
-                rows = 0
-                for name in manifest.get("files", []):
-                    try:
-                        rows += pq.ParquetFile(root / "shards" / name).metadata.num_rows
-                    except Exception as exc:  # noqa: BLE001
-                        bad.append(f"{mpath} commits shard {name}, which is unreadable ({type(exc).__name__}: {exc})")
-                if rows != manifest["n_out"]:
-                    bad.append(f"{mpath}: the shards hold {rows} rows, the ledger says {manifest['n_out']}")
-                if not (root / "shards" / "README.md").is_file():
-                    bad.append(f"{mpath}: the dataset card shards/README.md is missing")
-            elif "out" in tables and tables["out"].num_rows != manifest["n_out"]:
+            if "out" in tables and tables["out"].num_rows != manifest["n_out"]:
                 bad.append(f"{base}.parquet has {tables['out'].num_rows} rows, manifest says {manifest['n_out']}")
+    bad += _sink_violations(root, stage)
     json_outputs = {"evaluate": sorted((root / "data" / "evaluate").glob("*.json")),
                     "report": [root / "metrics.json"]}.get(stage, [])
     for path in json_outputs:

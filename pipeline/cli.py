@@ -287,16 +287,9 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         with workspace_lock(Path(args.data), f"python -m pipeline run {args.stage}", wait=args.wait):
-            if getattr(stage, "sink", False):
-                summary = stage.run_sink(Path(args.data), Path(args.out) if args.out else None, selection,
-                                         progress=not args.no_progress)
-                if not selection.active:
-                    write_json({"stage": stage.name, "seconds": round(summary.seconds, 3),
-                                "computed_in": summary.computed_in}, Path(args.data) / "_logs" / f"{stage.name}.json")
-            else:
-                summary = run_stage(stage, Path(args.data), Path(args.out) if args.out else None, selection,
-                                    progress=not args.no_progress, log=lambda m: print(m, file=sys.stderr),
-                                    executor=executor)
+            summary = run_stage(stage, Path(args.data), Path(args.out) if args.out else None, selection,
+                                progress=not args.no_progress, log=lambda m: print(m, file=sys.stderr),
+                                executor=executor)
     except WorkspaceBusy as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 4

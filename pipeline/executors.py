@@ -9,12 +9,15 @@ Params (``executor:`` in params.yaml; not a DVC param of any stage, because no o
       ray: {...}          # RayParams
       stages: {ground: {workers: 1, num_gpus: 1}}   # per-stage overrides (StageExecParams)
 
-Why the bytes are the same under every executor: a chunk's output depends only on its input rows, the
+Executors carry tasks: objects with ``run(state) -> dict`` (:mod:`pipeline.chunk`): a stage's chunk
+(:class:`~pipeline.chunk.ChunkTask`) or a task of a stage's own (dedup's encoding and scoring, the shard
+files). They import neither the runner nor any stage.
+
+Why the bytes are the same under every executor: a task's result depends only on its inputs, the
 stage's config and ``ctx.rng(sample id)`` (never on which process computed it, what it computed before, or
-the order chunks finish in), and the chunk is written by the one function :func:`compute_chunk` wherever it
-runs. The runner decides which chunks to compute and accounts for them; executors only carry the calls.
-Stages whose chunks depend on each other (``chained``: dedup) or on a view of all inputs
-(``needs_all_inputs``: split), and debug runs (``--limit`` / ``--ids``), always run in the stage's process.
+the order tasks finish in), and a chunk is written by the one function
+:func:`~pipeline.chunk.compute_chunk` wherever it runs. The runner decides which tasks to run and accounts
+for them; executors only carry the calls. Debug runs (``--limit`` / ``--ids``) run in the stage's process.
 
 Each worker (a pool process, a Ray task's worker process, a Ray actor) unpickles the stage once, before
 its ``setup``, and builds its backend on the first chunk it computes: a model is loaded once per worker,
@@ -37,6 +40,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+from pipeline.chunk import WorkerState
 from pipeline.config import require
 
 
@@ -128,44 +132,18 @@ def available_cores() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-# --- the work of one chunk, as a picklable call --------------------------------------------------------------
+# --- the work of one task, in a worker ------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class ChunkTask:
-    """Chunk ``k`` to compute with fingerprint ``fingerprint``; ``rows`` for a source stage (else the worker
-    reads chunk ``k`` of the upstream stage itself)."""
-
-    k: int
-    fingerprint: str
-    rows: list[dict] | None = None
-    earlier: tuple[int, ...] = ()  # chained stages (serial only): this stage's chunks before k
+def run_task(state: WorkerState, task: Any) -> dict:
+    """``task.run(state)`` in a worker: an exception that cannot cross processes comes back as ChunkFailed."""
+    try:
+        return task.run(state)
+    except BaseException as exc:
+        raise _portable(exc, state.stage.name, getattr(task, "k", "-")) from None
 
 
-@dataclass
-class WorkerState:
-    """What a worker holds between chunks: the stage (set up on its first chunk) and where it reads/writes."""
-
-    stage: Any
-    data_dir: Path
-    out_dir: Path
-
-    def compute(self, task: ChunkTask) -> dict:
-        """Read the chunk's input (unless the task carries it), compute and write it; its manifest."""
-        from pipeline.runner import compute_chunk, load_chunk_rows
-
-        rows = task.rows if task.rows is not None else load_chunk_rows(self.stage, self.data_dir, task.k)
-        return compute_chunk(self.stage, self.data_dir, self.out_dir, task.k, task.fingerprint, rows, task.earlier)
-
-    def run(self, task: ChunkTask) -> dict:
-        """:meth:`compute` in a worker: an exception that cannot cross processes comes back as ChunkFailed."""
-        try:
-            return self.compute(task)
-        except BaseException as exc:
-            raise _portable(exc, self.stage.name, task.k) from None
-
-
-def _portable(exc: BaseException, stage: str, k: int) -> BaseException:
+def _portable(exc: BaseException, stage: str, k: Any) -> BaseException:
     """``exc`` if it survives pickling (it is re-raised in the main process as itself), else ChunkFailed."""
     try:
         if isinstance(exc, Exception):
@@ -173,7 +151,7 @@ def _portable(exc: BaseException, stage: str, k: int) -> BaseException:
             return exc
     except Exception:
         pass
-    return ChunkFailed(f"{stage} chunk {k}: {type(exc).__name__}: {exc}")
+    return ChunkFailed(f"{stage} task {k}: {type(exc).__name__}: {exc}")
 
 
 def make_worker_state(stage_blob: bytes, data_dir: str, out_dir: str) -> WorkerState:
@@ -193,11 +171,14 @@ def stage_blob(stage: Any) -> bytes:
 
 
 class Executor:
-    """Computes chunk tasks and yields each finished chunk's manifest (in any order)."""
+    """Runs tasks (``run(state) -> dict``: a chunk, or a stage's own) and yields each one's result: as they
+    finish, or with ``ordered`` in task order. ``blob``: the stage as workers get it (default: pickled
+    now, which refuses a stage already set up in this process)."""
 
     name: str = ""
 
-    def map(self, stage: Any, data_dir: Path, out_dir: Path, tasks: Sequence[ChunkTask]) -> Iterator[dict]:
+    def map(self, stage: Any, data_dir: Path, out_dir: Path, tasks: Sequence[Any], blob: bytes | None = None,
+            ordered: bool = False) -> Iterator[dict]:
         raise NotImplementedError
 
 
@@ -206,10 +187,10 @@ class SerialExecutor(Executor):
 
     name = "serial"
 
-    def map(self, stage, data_dir, out_dir, tasks):
+    def map(self, stage, data_dir, out_dir, tasks, blob=None, ordered=False):
         state = WorkerState(stage, Path(data_dir), Path(out_dir))
         for task in tasks:
-            yield state.compute(task)
+            yield task.run(state)
 
 
 _WORKER: WorkerState | None = None
@@ -241,9 +222,9 @@ def _exit_with_parent(poll_s: float = 0.5) -> None:
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
-def _pool_run(task: ChunkTask) -> dict:
+def _pool_run(task: Any) -> dict:
     assert _WORKER is not None, "worker not initialised"
-    return _WORKER.run(task)
+    return run_task(_WORKER, task)
 
 
 class LocalPoolExecutor(Executor):
@@ -261,11 +242,11 @@ class LocalPoolExecutor(Executor):
     def __init__(self, workers: int):
         self.workers = workers
 
-    def map(self, stage, data_dir, out_dir, tasks):
+    def map(self, stage, data_dir, out_dir, tasks, blob=None, ordered=False):
         import concurrent.futures as cf
         import multiprocessing as mp
 
-        blob = stage_blob(stage)
+        blob = blob or stage_blob(stage)
         n = max(1, min(self.workers, len(tasks)))
         if start_method() == "fork":
             stage.preload()  # forked workers inherit what it imports (it may start a thread: checked again below)
@@ -273,7 +254,7 @@ class LocalPoolExecutor(Executor):
                                     initargs=(blob, str(data_dir), str(out_dir))) as pool:
             futures = [pool.submit(_pool_run, t) for t in tasks]
             try:
-                for fut in cf.as_completed(futures):
+                for fut in (futures if ordered else cf.as_completed(futures)):
                     yield fut.result()
             except BaseException:
                 for f in futures:
@@ -320,10 +301,10 @@ class RayExecutor(Executor):
             ray.init(**kwargs)
         return ray
 
-    def map(self, stage, data_dir, out_dir, tasks):
+    def map(self, stage, data_dir, out_dir, tasks, blob=None, ordered=False):
         ray = self._init()
         p = self.params
-        blob_ref = ray.put(stage_blob(stage))
+        blob_ref = ray.put(blob or stage_blob(stage))
         args = (str(data_dir), str(out_dir))
         actors: list = []
         if getattr(stage, "uses_model", False):
@@ -336,7 +317,7 @@ class RayExecutor(Executor):
             cpus = max(1, int(ray.cluster_resources().get("CPU", 1) // p.num_cpus))
             slots = [(lambda task: fn.remote(blob_ref, *args, task), p.max_in_flight or 2 * cpus)]
         try:
-            yield from _drain(ray, slots, tasks)
+            yield from _drain(ray, slots, tasks, ordered)
         finally:
             for actor in actors:  # free the model and the actor's CPUs / GPUs for the next stage
                 ray.kill(actor)
@@ -357,21 +338,32 @@ def _actor_count(ray, stage: str, p: RayParams) -> int:
     return total
 
 
-def _drain(ray, slots: list[tuple[Callable, int]], tasks: Sequence[ChunkTask]) -> Iterator[dict]:
-    """Submit ``tasks`` through ``slots`` (a submit call and how many chunks it may have in flight: one per
-    actor, or one for all tasks), in chunk order, and yield each manifest as it finishes."""
-    queue = list(tasks)
-    owner: dict[Any, int] = {}  # object ref -> slot
+def _drain(ray, slots: list[tuple[Callable, int]], tasks: Sequence[Any], ordered: bool = False) -> Iterator[dict]:
+    """Submit ``tasks`` through ``slots`` (a submit call and how many tasks it may have in flight: one per
+    actor, or one for all tasks), in task order, and yield each result as it finishes (``ordered``: in
+    task order, holding those that finish early)."""
+    queue = list(enumerate(tasks))
+    owner: dict[Any, tuple[int, int]] = {}  # object ref -> (slot, task index)
     busy = [0] * len(slots)
+    held: dict[int, dict] = {}
+    nxt = 0
     try:
         while queue or owner:
             for i, (submit, cap) in enumerate(slots):
                 while queue and busy[i] < cap:
-                    owner[submit(queue.pop(0))] = i
+                    j, task = queue.pop(0)
+                    owner[submit(task)] = (i, j)
                     busy[i] += 1
             done, _ = ray.wait(list(owner), num_returns=1)
-            busy[owner.pop(done[0])] -= 1
-            yield ray.get(done[0])
+            slot, j = owner.pop(done[0])
+            busy[slot] -= 1
+            if not ordered:
+                yield ray.get(done[0])
+                continue
+            held[j] = ray.get(done[0])
+            while nxt in held:
+                yield held.pop(nxt)
+                nxt += 1
     except BaseException:
         for ref in owner:
             ray.cancel(ref)
@@ -381,7 +373,7 @@ def _drain(ray, slots: list[tuple[Callable, int]], tasks: Sequence[ChunkTask]) -
 _RAY_STATES: dict[tuple, WorkerState] = {}
 
 
-def _ray_task(blob: bytes, data_dir: str, out_dir: str, task: ChunkTask) -> dict:
+def _ray_task(blob: bytes, data_dir: str, out_dir: str, task: Any) -> dict:
     """A Ray task: the stage is unpickled (and later set up) once per Ray worker process and kept."""
     import hashlib
 
@@ -390,7 +382,7 @@ def _ray_task(blob: bytes, data_dir: str, out_dir: str, task: ChunkTask) -> dict
     if state is None:
         _RAY_STATES.clear()  # one stage per worker process at a time: do not keep old models alive
         state = _RAY_STATES[key] = make_worker_state(blob, data_dir, out_dir)
-    return state.run(task)
+    return run_task(state, task)
 
 
 class _RayChunkActor:
@@ -399,20 +391,19 @@ class _RayChunkActor:
     def __init__(self, blob: bytes, data_dir: str, out_dir: str):
         self.state = make_worker_state(blob, data_dir, out_dir)
 
-    def run(self, task: ChunkTask) -> dict:
-        return self.state.run(task)
+    def run(self, task: Any) -> dict:
+        return run_task(self.state, task)
 
 
 def executor_for(params: ExecutorParams | None, stage: Any, n_tasks: int) -> Executor:
-    """The executor that computes ``n_tasks`` chunks of ``stage`` under ``params`` (serial when the stage
-    cannot spread its chunks, or when there is nothing to spread)."""
+    """The executor that runs ``n_tasks`` tasks of ``stage`` under ``params`` (serial when there is nothing
+    to spread)."""
     if params is None:
         return SerialExecutor()
     params = params.for_stage(stage.name)
-    spreadable = not stage.chained and not stage.needs_all_inputs
     if params.backend == "ray":
-        return RayExecutor(params.ray, params.workers) if spreadable and n_tasks > 0 else SerialExecutor()
+        return RayExecutor(params.ray, params.workers) if n_tasks > 0 else SerialExecutor()
     workers = params.workers or available_cores()
-    if not spreadable or workers <= 1 or n_tasks <= 1:
+    if workers <= 1 or n_tasks <= 1:
         return SerialExecutor()
     return LocalPoolExecutor(workers)

@@ -53,7 +53,8 @@ import numpy as np
 
 import schemas
 from pipeline.config import require
-from pipeline.runner import ChunkContext, Reject, Stage
+from pipeline.chunk import ChunkContext, Reject
+from pipeline.stage import WholeContext, WholeInputStage
 
 _TILE_ELEMENTS = 1 << 23  # cosines per retrieval tile (B x T float32, 32 MB)
 
@@ -491,66 +492,60 @@ def find_duplicates(texts: Sequence[str], threshold: float = 0.85, *, candidates
     return found
 
 
-class DedupStage(Stage):
-    """Chunk k is one block of :class:`KeepFirst`; the kept scenes of chunks < k come from this run's
-    memory or, after a resume, from their outputs on disk (re-encoded: the same bits)."""
+class DedupStage(WholeInputStage):
+    """Whole-input (prefix): chunk k's decisions depend on the scenes of chunks <= k. :meth:`prepare`
+    decides every chunk to compute, in order; the kept scenes of up-to-date chunks come from their
+    outputs on disk (re-encoded: the same bits)."""
 
     name = "dedup"
     upstream = "scenes"
-    chained = True
     config_cls = DedupConfig
     schema = schemas.DEDUP
     code = ("stages/__init__.py", "stages/dedup.py")
 
     @property
-    def needs_all_inputs(self) -> bool:  # idf weights are computed over every scene description
-        return self.config.idf
+    def scope(self) -> str:  # idf weights are computed over every scene description
+        return "all" if self.config.idf else "prefix"
 
-    def prepare(self, read_all) -> None:
-        self._idf_sents = [d for t in read_all(["description"]) for d in t.column("description").to_pylist()]
-
-    def setup(self) -> None:
-        self.encoder = Encoder(self.config, getattr(self, "_idf_sents", None))
-        self._index: KeepFirst | None = None
-        self._kept_ids: list[str] = []  # scene id of each kept position
-        self._chunks: list[int] = []  # the chunks whose kept scenes are in the index
-
-    def _kept_index(self, ctx: ChunkContext) -> KeepFirst:
-        if self._index is None or self._chunks != ctx.earlier[: len(self._chunks)]:
-            self._close_index()
-            self._index = KeepFirst(self.encoder.dim, self.config.threshold, self.config.candidates,
-                                    self.encoder.baseline)
-        for j in ctx.earlier[len(self._chunks):]:
-            rows = ctx.read_own(j)
-            self._index.add(self.encoder.encode([r["description"] for r in rows]))
-            self._kept_ids += [r["id"] for r in rows]
-            self._chunks.append(j)
-        return self._index
-
-    def _close_index(self) -> None:
-        if self._index is not None:
-            self._index.close()
-        self._index, self._kept_ids, self._chunks = None, [], []
+    def prepare(self, ctx: WholeContext) -> None:
+        self._decided: dict[str, dict | Reject] = {}
+        if not ctx.todo:
+            return
+        idf_sents = None
+        if self.config.idf:
+            idf_sents = [d for t in ctx.read_all(["description"]) for d in t.column("description").to_pylist()]
+        self.encoder = Encoder(self.config, idf_sents)
+        kept_ids: list[str] = []
+        todo = set(ctx.todo)
+        try:
+            with KeepFirst(self.encoder.dim, self.config.threshold, self.config.candidates,
+                           self.encoder.baseline) as index:
+                for k in ctx.chunks[: ctx.chunks.index(ctx.todo[-1]) + 1]:
+                    if k not in todo:
+                        rows = ctx.read_own(k, ["id", "description"]).to_pylist()
+                        index.add(self.encoder.encode([r["description"] for r in rows]))
+                        kept_ids += [r["id"] for r in rows]
+                        continue
+                    rows = ctx.rows(k)
+                    decisions = index.decide(self.encoder.encode([r["description"] for r in rows]))
+                    for row, d in zip(rows, decisions):
+                        nearest = None if d.nearest is None else kept_ids[d.nearest]
+                        if d.kept:
+                            kept_ids.append(row["id"])
+                            self._decided[row["id"]] = {"nearest_id": nearest, "nearest_score": d.score}
+                        else:
+                            self._decided[row["id"]] = Reject(
+                                row["id"], "near_duplicate",
+                                f"BERTScore F1 {d.score:.4f} > {self.config.threshold} against kept scene {nearest}")
+        finally:
+            self.encoder.close()
 
     def process(self, rows: list[dict], ctx: ChunkContext) -> list[dict | Reject]:
-        index = self._kept_index(ctx)
-        decisions = index.decide(self.encoder.encode([r["description"] for r in rows]))
-        self._chunks.append(ctx.chunk)
         out: list[dict | Reject] = []
-        for row, d in zip(rows, decisions):
-            nearest = None if d.nearest is None else self._kept_ids[d.nearest]
-            if d.kept:
-                self._kept_ids.append(row["id"])
-                out.append({**row, "nearest_id": nearest, "nearest_score": d.score})
-            else:
-                out.append(Reject(row["id"], "near_duplicate",
-                                  f"BERTScore F1 {d.score:.4f} > {self.config.threshold} against kept scene {nearest}"))
+        for row in rows:
+            d = self._decided[row["id"]]
+            out.append(d if isinstance(d, Reject) else {**row, **d})
         return out
-
-    def finalize(self, out_dir) -> None:
-        if self._ready:
-            self._close_index()
-            self.encoder.close()
 
 
 STAGE = DedupStage

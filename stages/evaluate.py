@@ -16,15 +16,13 @@ sqrt(p (1 - p) / n), below 0.01.
 
 from __future__ import annotations
 
-import json
-import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from pipeline.chunk import WorkerState
 from pipeline.config import require
-from pipeline.runner import MissingInputError, RunSummary, Selection, Stage, debug_root
-from pipeline.store import ChunkStore, fingerprint, write_json
-import schemas
+from pipeline.stage import MissingInputError, SinkContext, SinkStage
+from pipeline.store import write_json
 
 RESULT = "grasp_eval.json"
 
@@ -52,8 +50,8 @@ def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config
     the first ``max_images`` images of each split (None: all), then the first ``limit`` of those."""
     from itertools import chain, islice
 
-    from pipeline.shards import shard_rows
     from pipeline.runner import progress_bar
+    from pipeline.shards import shard_rows
     from stages.grasp import weights_path
     from stages.grasp.evaluation import evaluate, load_methods
 
@@ -77,42 +75,50 @@ def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config
     return result
 
 
-class EvaluateStage(Stage):
+@dataclass(frozen=True)
+class EvaluateTask:
+    """The whole evaluation, as one task: scores the methods and writes ``out / RESULT``."""
+
+    out: str
+    limit: int | None
+    progress: bool
+
+    def run(self, state: WorkerState) -> dict:
+        stage = state.stage
+        c = stage.config
+        result = run_evaluation(Path(c.shards), c.weights, stage.run.seed, stage.sections["grasp"],
+                                stage.sections["filter"], c.baselines, limit=self.limit, progress=self.progress,
+                                teacher_per_part=c.teacher_per_part, max_images=c.max_images)
+        write_json({"config": asdict(c), **result}, Path(self.out) / RESULT)
+        return {"files": [RESULT], "rows": result["objects"]["rows"]}
+
+
+class EvaluateStage(SinkStage):
     name = "evaluate"
     globals_read = ("seed",)
     sections_read = ("grasp", "filter")
+    sources = ("shard",)
     config_cls = EvaluateConfig
-    schema = schemas.REJECTS
     code = ("stages/__init__.py", "stages/evaluate.py", "stages/grasp", "stages/filter", "stages/render")
-    sink = True
 
-    def run_sink(self, data_dir: Path, out_dir: Path | None, selection: Selection, progress: bool = True) -> RunSummary:
+    def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
+        return (debug_dir if debug_dir is not None else Path(data_dir)) / self.name
+
+    def extra_inputs(self, data_dir: Path) -> dict:
         from stages.grasp import file_digest, weights_path
 
-        t0 = time.perf_counter()
-        data_dir = Path(data_dir)
-        out = Path(out_dir) if out_dir else (debug_root(data_dir) if selection.active else data_dir) / self.name
-        shard_manifest = ChunkStore(data_dir / "shard").manifest(0)
-        if shard_manifest is None:
-            raise MissingInputError(f"evaluate: no shard ledger in {data_dir / 'shard'} — run the 'shard' stage first")
-        digests = {w: file_digest(weights_path(w)) if weights_path(w).exists() else None for w in self.config.weights}
-        fp = fingerprint({**self.identity(), "shards": shard_manifest["fingerprint"], "weights": digests,
-                          "selection": selection.as_dict()})
-        summary = RunSummary(self.name, out / RESULT)
-        path = out / RESULT
-        if path.exists() and json.loads(path.read_text()).get("fingerprint") == fp:
-            summary.chunks = summary.chunks_skipped = 1
-        else:
-            result = run_evaluation(Path(self.config.shards), self.config.weights, self.run.seed, self.sections["grasp"],
-                                    self.sections["filter"], self.config.baselines, limit=selection.limit,
-                                    progress=progress, teacher_per_part=self.config.teacher_per_part,
-                                    max_images=self.config.max_images)
-            write_json({"fingerprint": fp, "config": asdict(self.config), **result}, path)
-            summary.chunks = 1
-        result = json.loads(path.read_text())
-        summary.n_in = summary.n_out = result["objects"]["rows"]
-        summary.seconds = time.perf_counter() - t0
-        return summary
+        return {w: file_digest(weights_path(w)) if weights_path(w).exists() else None for w in self.config.weights}
+
+    def plan(self, ctx: SinkContext) -> list[EvaluateTask]:
+        from pipeline.runner import sink_record
+
+        if sink_record(ctx.data_dir, "shard") is None:
+            raise MissingInputError(f"evaluate: no shards recorded in {ctx.data_dir / 'shard'} — run the 'shard' stage first")
+        return [EvaluateTask(str(ctx.out), ctx.selection.limit, ctx.progress)]
+
+    def finish(self, ctx: SinkContext, records: list[dict]) -> dict:
+        rows = records[0]["rows"]
+        return {"files": [RESULT], "n_in": rows, "n_out": rows}
 
 
 STAGE = EvaluateStage

@@ -12,15 +12,15 @@ import collections
 import json
 import re
 import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pyarrow.compute as pc
 
+from pipeline.chunk import WorkerState
 from pipeline.config import require
-from pipeline.runner import RunSummary, Selection, Stage
+from pipeline.stage import SinkContext, SinkStage
 from pipeline.store import ChunkStore, write_json
 from stages.filter import NEGATIVE_REASONS
 import schemas
@@ -269,7 +269,11 @@ def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
         nearest.append(col[~np.isnan(col.astype(np.float64))])
     nearest = np.concatenate(nearest) if nearest else np.zeros(0)
     cats = json.loads((data_dir / "split" / "categories.json").read_text())["categories"]
-    shard_manifest = ChunkStore(data_dir / "shard").manifest(0)
+    from pipeline.runner import sink_record
+
+    shard_record = sink_record(data_dir, "shard")
+    if shard_record is None:
+        raise FileNotFoundError(f"report: no shards recorded in {data_dir / 'shard'}; run the shard stage first")
     scenes = stages["scenes"]["in"]
     rejected = sum(s["rejected"] for s in stages.values())
     return {
@@ -289,8 +293,8 @@ def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
         "torque": grasp_stats,
         "grasp_eval": _grasp_eval(data_dir),
         "split": {
-            "images": shard_manifest["counts"],
-            "base_image_share": (shard_manifest["counts"].get("base", 0) / max(1, sum(shard_manifest["counts"].values()))),
+            "images": shard_record["counts"],
+            "base_image_share": (shard_record["counts"].get("base", 0) / max(1, sum(shard_record["counts"].values()))),
             "categories": {"total": len(cats), "base": sum(c["side"] == "base" for c in cats),
                            "new": sum(c["side"] == "new" for c in cats)},
             "objects": {"base": sum(c["objects"] for c in cats if c["side"] == "base"),
@@ -299,41 +303,53 @@ def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
     }
 
 
-class ReportStage(Stage):
+@dataclass(frozen=True)
+class ReportTask:
+    """The whole report, as one task: metrics, timings, plots and the preview."""
+
+    def run(self, state: WorkerState) -> dict:
+        stage = state.stage
+        grasps = load_grasps(ChunkStore(state.data_dir / "filter"))
+        metrics = build_metrics(state.data_dir, grasps)
+        write_json(metrics, Path(stage.config.metrics))
+        logs = {p.stem: json.loads(p.read_text()) for p in sorted((state.data_dir / "_logs").glob("*.json"))}
+        write_json(logs, Path(stage.config.timings))
+        files = [stage.config.metrics, stage.config.timings] + stage.write_report(metrics, grasps)
+        return {"files": files, "scenes": metrics["accounting"]["scenes"]}
+
+
+class ReportStage(SinkStage):
     name = "report"
     sections_read = ("shard",)  # shard.out_dir: where the preview's samples come from
+    sources = CHUNKED + ("shard", "evaluate")
     config_cls = ReportConfig
-    schema = schemas.REJECTS
     code = ("stages/report.py", "stages/report_plots.py")
-    sink = True
 
-    def run_sink(self, data_dir: Path, out_dir: Path | None, selection: Selection, progress: bool = True) -> RunSummary:
-        t0 = time.perf_counter()
-        grasps = load_grasps(ChunkStore(Path(data_dir) / "filter"))
-        metrics = build_metrics(Path(data_dir), grasps)
-        write_json(metrics, Path(self.config.metrics))
-        logs = {p.stem: json.loads(p.read_text()) for p in sorted((Path(data_dir) / "_logs").glob("*.json"))}
-        write_json(logs, Path(self.config.timings))
-        self.write_report(metrics, grasps)
-        s = RunSummary(self.name, Path(self.config.metrics))
-        s.n_in = s.n_out = metrics["accounting"]["scenes"]
-        s.seconds = time.perf_counter() - t0
-        return s
+    def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
+        return Path(".")  # metrics, timings and plots_dir are paths from the working directory
 
-    def write_report(self, metrics: dict, grasps: Grasps) -> None:
+    def plan(self, ctx: SinkContext) -> list[ReportTask]:
+        return [ReportTask()]
+
+    def finish(self, ctx: SinkContext, records: list[dict]) -> dict:
+        n = records[0]["scenes"]
+        return {"files": records[0]["files"], "n_in": n, "n_out": n}
+
+    def write_report(self, metrics: dict, grasps: Grasps) -> list[str]:
         """The plots and their tables, and ``preview.png`` (with ``preview.json``: the ids shown) from the
-        shards in ``shard.out_dir``; without shards the preview is left out, saying so on stderr."""
+        shards in ``shard.out_dir``; without shards the preview is left out, saying so on stderr. Returns
+        the files written."""
         from stages.report_plots import plot_tables, write_plots
 
         plots = Path(self.config.plots_dir)
         tables = plot_tables(metrics, grasps.torque, grasps.reason, grasps.per_group("part"),
                              grasps.per_group("object"), self.config.top_n)
-        write_plots(tables, plots)
+        written = [str(p) for p in write_plots(tables, plots)]
         preview, listing = plots / "preview.png", plots / "preview.json"
         for stale in (preview, listing):
             stale.unlink(missing_ok=True)
         if self.config.preview == 0:
-            return
+            return written
         from pipeline.preview import write_preview
 
         shards = Path(self.sections["shard"].out_dir)
@@ -341,8 +357,9 @@ class ReportStage(Stage):
             ids = write_preview(shards, preview, self.config.preview, seed=self.config.preview_seed)
         except FileNotFoundError as exc:
             print(f"report: {exc}; {preview} not written", file=sys.stderr)
-            return
+            return written
         write_json({"n": self.config.preview, "seed": self.config.preview_seed, "split": None, "ids": ids}, listing)
+        return written + [str(preview), str(listing)]
 
 
 STAGE = ReportStage

@@ -13,26 +13,40 @@ comes first.
 
 Only objects with masks and an LVIS category reach a shard; their grasps and instructions come with them
 (an instruction whose target part has no mask is dropped and counted).
+
+A sink in two passes, both spread over the executor (:mod:`pipeline.stage`):
+
+1. **Index** (a chunk pass into ``data/shard/``): each sample of a split chunk is built once to learn
+   whether it ships, its split and its size (``schemas.SHARD_INDEX``); what does not ship is a reject,
+   so the chunk is accounted (in = out + rejected) and resumed like any other.
+2. **Files**: :meth:`ShardStage.plan` lays the shipped samples out in files before any is written: per
+   split, in id order (chunk by chunk), a file closing at ``max_rows`` rows or before ``max_bytes`` would
+   be passed. So ``-of-NNNNN`` is known, and every file's rows, and so its bytes, do not depend on the
+   workers or the executor. Each task builds and writes one whole file (atomically) and then its record
+   in ``data/shard/files/``; a rerun after a kill skips the files whose record and size match. The
+   dataset card and the stage's ``outputs.json`` are written last, after every file is in place.
+
+The plan itself reads the index (three small columns a sample) and is linear in N.
 """
 
 from __future__ import annotations
 
-import collections
 import json
 import os
 import re
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import pyarrow as pa
+import pyarrow.compute as pc
 
 import schemas
+
+from pipeline.chunk import ChunkContext, Reject, WorkerState
 from pipeline.config import require
-from pipeline.runner import (AccountingError, MissingInputError, Reject, RunSummary, Selection, Stage, debug_root,
-                             progress_bar)
 from pipeline.shards import DATA_DIR, SHARD_RE, SPLITS
-from pipeline.store import ChunkStore, code_version, fingerprint, write_parquet
+from pipeline.stage import SinkContext, SinkStage
+from pipeline.store import ChunkStore, code_version, fingerprint, write_json, write_parquet
 
 SOURCES = ("split", "dedup", "render", "ground", "grasp", "filter")
 READ_COLUMNS = {"grasp": ["id", "backend", "model"]}  # the candidates themselves come scored from filter
@@ -134,154 +148,181 @@ def hf_metadata() -> dict[bytes, bytes]:
             schemas.VERSION_KEY: str(schemas.SCHEMA_VERSION).encode()}
 
 
-class ShardWriter:
-    """Rolls rows of one split into temp shard files; :meth:`close` returns their paths in order."""
-
-    def __init__(self, out: Path, split: str, config: ShardConfig, metadata: dict):
-        self.out, self.split, self.config = out, split, config
-        self.schema = schemas.SHARD.with_metadata(metadata)
-        self.rows: list[dict] = []
-        self.size = 0
-        self.paths: list[Path] = []
-        self.count = 0
-
-    def add(self, row: dict) -> None:
-        nbytes = _row_bytes(row)
-        if self.rows and (len(self.rows) >= self.config.max_rows or self.size + nbytes > self.config.max_bytes):
-            self.flush()
-        self.rows.append(row)
-        self.size += nbytes
-        self.count += 1
-
-    def flush(self) -> None:
-        if not self.rows:
-            return
-        path = self.out / f".tmp-{self.split}-{len(self.paths):05d}.parquet"
-        write_parquet(pa.Table.from_pylist(self.rows, schema=self.schema), path, media_columns=MEDIA_COLUMNS,
-                      row_group_size=self.config.row_group_rows)
-        self.paths.append(path)
-        self.rows, self.size = [], 0
-
-    def close(self) -> list[Path]:
-        self.flush()
-        return self.paths
+INDEX = pa.schema([("id", pa.string()), ("split", pa.string()), ("bytes", pa.int64())])  # one shipped sample
 
 
-class ShardStage(Stage):
+def pipeline_version() -> str:
+    """The code version every row's provenance names (12 hex digits of the pipeline's code)."""
+    return code_version(("pipeline", "schemas", "stages"))[:12]
+
+
+def layout(index: list[tuple[int, list[dict]]], config: ShardConfig) -> dict[str, list[list[tuple[int, list[str]]]]]:
+    """The shard files of each split: a list of files, each a list of (chunk, ids), from the index rows
+    (``id``, ``split``, ``bytes``) of each chunk in chunk order. A file takes the split's samples in id
+    order and closes before ``max_rows`` rows or ``max_bytes`` of payload would be passed (a single
+    sample larger than ``max_bytes`` gets a file of its own). Pure; linear in the number of samples."""
+    files: dict[str, list[list[tuple[int, list[str]]]]] = {s: [] for s in SPLITS}
+    open_rows = {s: 0 for s in SPLITS}
+    open_size = {s: 0 for s in SPLITS}
+    for k, rows in index:
+        for row in rows:
+            s, n = row["split"], row["bytes"]
+            if not files[s] or open_rows[s] >= config.max_rows or open_size[s] + n > config.max_bytes:
+                files[s].append([])
+                open_rows[s] = open_size[s] = 0
+            f = files[s][-1]
+            if not f or f[-1][0] != k:
+                f.append((k, []))
+            f[-1][1].append(row["id"])
+            open_rows[s] += 1
+            open_size[s] += n
+    return files
+
+
+def write_shard(rows: list[dict], path: Path, config: ShardConfig) -> None:
+    """One shard file of ``rows`` (schemas.SHARD with the ``datasets`` feature metadata), atomically; media
+    columns uncompressed, ``config.row_group_rows`` rows a row group."""
+    schema = schemas.SHARD.with_metadata(hf_metadata())
+    write_parquet(pa.Table.from_pylist(rows, schema=schema), path, media_columns=MEDIA_COLUMNS,
+                  row_group_size=config.row_group_rows)
+
+
+def file_name(split: str, i: int, n: int) -> str:
+    return f"{DATA_DIR}/{split}-{i:05d}-of-{n:05d}.parquet"
+
+
+@dataclass(frozen=True)
+class ShardFileTask:
+    """Write one whole shard file: the samples ``parts`` ((chunk, ids) in order) to ``out / name``, then its
+    record ``<ledger>/files/<file>.json``; skipped when that record and the file's size match."""
+
+    name: str
+    parts: tuple[tuple[int, tuple[str, ...]], ...]
+    fingerprint: str
+    out: str
+    version: str
+
+    def run(self, state: WorkerState) -> dict:
+        stage = state.stage
+        path = Path(self.out) / self.name
+        record_path = state.out_dir / "files" / (Path(self.name).stem + ".json")
+        try:
+            record = json.loads(record_path.read_text())
+        except (FileNotFoundError, json.JSONDecodeError):
+            record = {}
+        if record.get("fingerprint") == self.fingerprint and path.is_file() and path.stat().st_size == record.get("bytes"):
+            return {"files": [self.name], "rows": record["rows"], "written": False}
+        rows = [row for k, ids in self.parts for row in stage.build_rows(state.data_dir, k, ids, self.version)]
+        write_shard(rows, path, stage.config)
+        write_json({"fingerprint": self.fingerprint, "bytes": path.stat().st_size, "rows": len(rows)}, record_path)
+        return {"files": [self.name], "rows": len(rows), "written": True}
+
+
+class ShardStage(SinkStage):
     name = "shard"
     globals_read = ("seed",)
     upstream = "split"
+    reads = tuple(s for s in SOURCES if s != "split")
+    read_columns = READ_COLUMNS
     config_cls = ShardConfig
-    schema = schemas.SHARD
+    schema = INDEX
+    spread_outputs = True
     code = ("stages/__init__.py", "stages/shard.py", "schemas/README.md")
-    sink = True
 
-    def run_sink(self, data_dir: Path, out_dir: Path | None, selection: Selection, progress: bool = True) -> RunSummary:
-        t0 = time.perf_counter()
-        data_dir = Path(data_dir)
-        debug = debug_root(data_dir)
-        out = Path(out_dir or (Path(self.config.out_dir) if not selection.active else debug / "shards"))
-        ledger = ChunkStore(debug / "shard" if selection.active else data_dir / "shard")
-        summary = RunSummary(self.name, out)
-        stores = {s: ChunkStore(data_dir / s) for s in SOURCES}
-        chunks = stores["split"].chunks()
-        if not chunks:
-            raise MissingInputError(f"shard: no input in {stores['split'].root} — run the 'split' stage first")
-        fps = {s: [stores[s].manifest(k)["fingerprint"] for k in chunks] for s in SOURCES}
-        fp = fingerprint({**self.identity(), "inputs": fps, "selection": selection.as_dict()})
-        m = ledger.manifest(0)
-        if m and m.get("fingerprint") == fp and _intact(out, m) and (out / "README.md").exists():
-            summary.n_in, summary.n_out, summary.n_rejected = m["n_in"], m["n_out"], m["n_rejected"]
-            summary.reasons.update(m["reasons"])
-            summary.item_reasons.update(m["item_reasons"])
-            summary.chunks = summary.chunks_skipped = 1
-            summary.seconds = time.perf_counter() - t0
-            return summary
+    def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
+        return debug_dir / "shards" if debug_dir is not None else Path(self.config.out_dir)
 
-        files_dir = out / DATA_DIR
+    def setup(self) -> None:
+        self._version = pipeline_version()
+
+    def _sample(self, split_row: dict, lookup, version: str) -> tuple[dict | None, list[tuple[str, str, str]]]:
+        sid = split_row["id"]
+        grasp = lookup("grasp", sid)
+        filt = {**lookup("filter", sid), "grasp_backend": grasp["backend"], "grasp_model": grasp["model"]}
+        return build_sample(lookup("dedup", sid), lookup("render", sid), lookup("ground", sid), filt, split_row,
+                            self.run.seed, version)
+
+    def process(self, rows: list[dict], ctx: ChunkContext):
+        """The index pass: whether each sample ships, its split and size; what does not ship, a reject."""
+        for split_row in rows:
+            sid = split_row["id"]
+            row, dropped = self._sample(split_row, ctx.lookup, self._version)
+            yield from (Reject(sid, r, d, item=item) for item, r, d in dropped)
+            if row is None:
+                yield Reject(sid, "nothing_to_ship", "no object with a category and an instruction left")
+            else:
+                yield {"id": sid, "split": row["split"], "bytes": _row_bytes(row)}
+
+    def build_rows(self, data_dir: Path, k: int, ids: tuple[str, ...], version: str) -> list[dict]:
+        """The shard rows of samples ``ids`` (in this order) of chunk ``k``: only their rows are decoded."""
+        want = pa.array(list(ids), pa.string())
+        tables = {}
+        for s in SOURCES:
+            t = ChunkStore(Path(data_dir) / s).read(k, READ_COLUMNS.get(s))
+            tables[s] = {r["id"]: r for r in t.filter(pc.is_in(t.column("id"), value_set=want)).to_pylist()}
+
+        def lookup(s: str, sid: str) -> dict:
+            return tables[s][sid]
+
+        out = []
+        for sid in ids:
+            row, _ = self._sample(tables["split"][sid], lookup, version)
+            out.append(row)
+        return out
+
+    def _index(self, ledger: Path) -> list[tuple[int, list[dict]]]:
+        store = ChunkStore(ledger)
+        return [(k, store.read(k).to_pylist()) for k in store.chunks()]
+
+    def plan(self, ctx: SinkContext) -> list[ShardFileTask]:
+        files_dir = ctx.out / DATA_DIR
         files_dir.mkdir(parents=True, exist_ok=True)
-        for p in files_dir.iterdir():  # temp files of a killed run: the writer's and write_parquet's own
+        for p in files_dir.iterdir():  # temp files of a killed run (write_parquet's own)
             if p.name.startswith(".") and ".tmp-" in p.name:
                 p.unlink()
-        meta = hf_metadata()
-        writers = {s: ShardWriter(files_dir, s, self.config, meta) for s in SPLITS}
-        rejects: list[Reject] = []
-        n_in = 0
-        remaining = selection.limit
-        scene_backends: set[str] = set()
-        version = code_version(("pipeline", "schemas", "stages"))[:12]
-        total = sum(stores["split"].manifest(k)["n_out"] for k in chunks)
-        bar = progress_bar(total, self.name, enabled=progress)
-        for k in chunks:
-            tables = {s: {r["id"]: r for r in stores[s].read(k, READ_COLUMNS.get(s)).to_pylist()}
-                      for s in SOURCES if s != "split"}
-            for split_row in stores["split"].read(k).to_pylist():
-                sid = split_row["id"]
-                if selection.ids is not None and sid not in selection.ids:
-                    continue
-                if remaining is not None:
-                    if remaining <= 0:
-                        break
-                    remaining -= 1
-                n_in += 1
-                scene_backends.add(tables["dedup"][sid]["backend"])
-                filt = {**tables["filter"][sid], "grasp_backend": tables["grasp"][sid]["backend"],
-                        "grasp_model": tables["grasp"][sid]["model"]}
-                row, dropped = build_sample(tables["dedup"][sid], tables["render"][sid], tables["ground"][sid], filt,
-                                            split_row, self.run.seed, version)
-                rejects += [Reject(sid, r, d, item=item) for item, r, d in dropped]
-                if row is None:
-                    rejects.append(Reject(sid, "nothing_to_ship", "no object with a category and an instruction left"))
-                else:
-                    writers[row["split"]].add(row)
-                bar.update(1)
-        bar.close()
-        counts, files = {}, []
-        for s, w in writers.items():
-            tmp = w.close()
-            counts[s] = w.count
-            for i, p in enumerate(tmp):
-                final = files_dir / f"{s}-{i:05d}-of-{len(tmp):05d}.parquet"
-                os.replace(p, final)
-                files.append(f"{DATA_DIR}/{final.name}")
-        for folder in (files_dir, out):  # shards of an earlier run with other counts, or in the old flat layout
+        ledger = ChunkStore(ctx.ledger)
+        base = fingerprint({"chunks": [ledger.manifest(k)["fingerprint"] for k in ledger.chunks()],
+                            "config": self.identity(), "out": str(ctx.out)})
+        version = pipeline_version()
+        tasks = []
+        for split, files in layout(self._index(ctx.ledger), self.config).items():
+            for i, parts in enumerate(files):
+                name = file_name(split, i, len(files))
+                frozen = tuple((k, tuple(ids)) for k, ids in parts)
+                tasks.append(ShardFileTask(name, frozen, fingerprint([base, name, frozen]), str(ctx.out.resolve()), version))
+        return tasks
+
+    def finish(self, ctx: SinkContext, records: list[dict]) -> dict:
+        files = sorted(f for r in records for f in r["files"])
+        out = ctx.out
+        for folder in (out / DATA_DIR, out):  # shards of an earlier run with other counts, or in the old flat layout
             for p in folder.iterdir():
                 if SHARD_RE.match(p.name) and str(p.relative_to(out)) not in files:
                     p.unlink()
-        sample_rejects = [r for r in rejects if r.item is None]
-        n_out = sum(counts.values())
-        if n_in != n_out + len(sample_rejects):
-            raise AccountingError(f"shard: {n_in} in != {n_out} out + {len(sample_rejects)} rejected")
-        categories = json.loads((data_dir / "split" / "categories.json").read_text())["categories"]
-        write_card(out / "README.md", counts, files, self.config, self.run.seed, categories, sorted(scene_backends))
-        manifest = {
-            "stage": self.name, "chunk": 0, "fingerprint": fp, "n_in": n_in, "n_out": n_out,
-            "n_rejected": len(sample_rejects), "files": files, "counts": counts,
-            "sizes": {f: (out / f).stat().st_size for f in files},
-            "reasons": dict(collections.Counter(r.reason for r in sample_rejects)),
-            "item_reasons": dict(collections.Counter(r.reason for r in rejects if r.item is not None)),
-        }
-        rej_table = pa.Table.from_pylist(
-            [{"id": r.id, "stage": self.name, "item": r.item, "reason": r.reason, "detail": r.detail} for r in rejects],
-            schema=schemas.REJECTS,
-        )
-        ledger.write(0, schemas.SHARD.empty_table().select(["id"]), rej_table, manifest)
-        summary.n_in, summary.n_out, summary.n_rejected = n_in, n_out, len(sample_rejects)
-        summary.reasons.update(manifest["reasons"])
-        summary.item_reasons.update(manifest["item_reasons"])
-        summary.chunks = 1
-        summary.computed_in = n_in
-        summary.seconds = time.perf_counter() - t0
-        return summary
-
-
-def _intact(out: Path, manifest: dict) -> bool:
-    """Every shard file of a finished run is there with the size it was written with (a truncated or
-    replaced shard makes the run rewrite them)."""
-    sizes = manifest.get("sizes")
-    if not isinstance(sizes, dict) or set(sizes) != set(manifest.get("files", [])):
-        return False
-    return all((out / f).is_file() and (out / f).stat().st_size == n for f, n in sizes.items())
+        records_dir = ctx.ledger / "files"
+        if records_dir.is_dir():
+            for p in records_dir.iterdir():
+                if f"{DATA_DIR}/{p.stem}.parquet" not in files:
+                    p.unlink()
+        ledger = ChunkStore(ctx.ledger)
+        counts = {s: 0 for s in SPLITS}
+        scene_backends: set[str] = set()
+        n_in = 0
+        dedup = ChunkStore(ctx.data_dir / "dedup")
+        for k in ledger.chunks():
+            shipped = ledger.read(k, ["id", "split"])
+            for s in shipped.column("split").to_pylist():
+                counts[s] += 1
+            rej = ledger.read_rejects(k)
+            seen = set(shipped.column("id").to_pylist())
+            seen |= set(pc.filter(rej.column("id"), pc.is_null(rej.column("item"))).to_pylist())
+            n_in += len(seen)
+            d = dedup.read(k, ["id", "backend"])
+            scene_backends |= {b for i, b in zip(d.column("id").to_pylist(), d.column("backend").to_pylist()) if i in seen}
+        categories = json.loads((ctx.data_dir / "split" / "categories.json").read_text())["categories"]
+        ordered = [f for s in SPLITS for f in files if Path(f).name.startswith(f"{s}-")]
+        write_card(out / "README.md", counts, ordered, self.config, self.run.seed, categories, sorted(scene_backends))
+        return {"files": files + ["README.md"], "counts": counts, "n_in": n_in, "n_out": sum(counts.values())}
 
 
 def _shard_field_docs() -> str:

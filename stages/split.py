@@ -27,7 +27,8 @@ import numpy as np
 import schemas
 from pipeline.catalog import load_catalog, load_lvis
 from pipeline.config import require
-from pipeline.runner import ChunkContext, Reject, Stage
+from pipeline.chunk import ChunkContext, Reject
+from pipeline.stage import WholeContext, WholeInputStage
 from pipeline.store import write_json
 
 
@@ -97,11 +98,14 @@ class LvisMatcher:
         return f"'{obj['name']}': nearest LVIS name '{best.name}' at cosine {score:.3f} < {self.threshold}"
 
 
-class SplitStage(Stage):
+class SplitStage(WholeInputStage):
+    """Whole-input: the sides come from the category counts over every chunk. ``prepare`` reads the ids and
+    objects of every sample once (linear in N) and keeps a count per category (memory O(categories))."""
+
     name = "split"
     upstream = "filter"
     reads = ("dedup", "ground")
-    needs_all_inputs = True
+    scope = "all"
     config_cls = SplitConfig
     schema = schemas.SPLIT
     code = ("stages/__init__.py", "stages/split.py", "prompts/catalog.yaml", "prompts/materials.yaml",
@@ -113,11 +117,11 @@ class SplitStage(Stage):
     def _objects(self, scene: dict, ground: dict) -> list[tuple[int, dict]]:
         return [(o["object_index"], scene["objects"][o["object_index"]]) for o in ground["objects"]]
 
-    def prepare(self, read_all) -> None:
+    def prepare(self, ctx: WholeContext) -> None:
         self.ensure_setup()
         counts: Counter = Counter()
-        for up, scenes, ground in zip(read_all(["id"]), read_all(["id", "objects"], "dedup"),
-                                      read_all(["id", "objects"], "ground")):
+        for up, scenes, ground in zip(ctx.read_all(["id"]), ctx.read_all(["id", "objects"], "dedup"),
+                                      ctx.read_all(["id", "objects"], "ground")):
             scene_by_id = dict(zip(scenes.column("id").to_pylist(), scenes.column("objects").to_pylist()))
             ground_by_id = dict(zip(ground.column("id").to_pylist(), ground.column("objects").to_pylist()))
             for sid in up.column("id").to_pylist():

@@ -39,7 +39,7 @@ from pipeline.cli import main
 from pipeline.config import RunParams, build
 from pipeline.images import encode_depth_png, encode_png
 from pipeline.masks import encode_mask
-from pipeline.runner import AccountingError, Selection, make_stage, run_stage
+from pipeline.runner import AccountingError, make_stage, run_stage
 from pipeline.store import ChunkStore
 from stages import get_stage
 from stages.filter import FilterConfig, FilterStage
@@ -460,7 +460,7 @@ def dag(tmp_path_factory) -> DagRun:
         for name in ("scenes", "dedup", "render", "ground", "grasp", "filter", "split"):
             run_stage(make_stage(get_stage(name), params), root / "data", progress=False)
         assert len(srv.requests) == 10
-    make_stage(get_stage("shard"), params).run_sink(root / "data", None, Selection(), progress=False)
+    run_stage(make_stage(get_stage("shard"), params), root / "data", progress=False)
     return DagRun(root, build_metrics(root / "data"))
 
 

@@ -317,18 +317,12 @@ def _shard_rows(depth_mm):
 
 @pytest.fixture()
 def shards(tmp_path):
-    from stages.shard import ShardConfig, ShardWriter, hf_metadata
+    from stages.shard import ShardConfig, write_shard
 
     depth = np.full((416, 416), 700.0, np.float32)
     depth[100:200, 150:250] = 655.0
     out = tmp_path / "shards"
-    out.mkdir()
-    w = ShardWriter(out, "base", ShardConfig(), hf_metadata())
-    for row in _shard_rows(depth):
-        w.add(row)
-    (path,) = w.close()
-    (out / "data").mkdir()
-    path.rename(out / "data" / "base-00000-of-00001.parquet")
+    write_shard(_shard_rows(depth), out / "data" / "base-00000-of-00001.parquet", ShardConfig())
     return out, depth
 
 

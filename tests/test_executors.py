@@ -113,19 +113,15 @@ def test_a_failing_chunk_stops_the_pool_keeps_finished_chunks_and_a_rerun_comple
     assert values == [1, 4, 9, 16, 36, 49, 64, 81, 121]
 
 
-def test_which_stages_spread_their_chunks():
+def test_when_tasks_are_spread():
     run = RunParams(seed=0, chunk_size=2)
     stage = CountStage(CountConfig(), run)
     assert isinstance(executor_for(None, stage, 6), SerialExecutor)
     assert isinstance(executor_for(ExecutorParams(workers=1), stage, 6), SerialExecutor)
     assert isinstance(executor_for(ExecutorParams(workers=2), stage, 1), SerialExecutor)  # nothing to spread
+    assert isinstance(executor_for(ExecutorParams(workers=2), stage, 6), LocalPoolExecutor)
     one_for_scenes = build_executor_params({"workers": 2, "stages": {"scenes": {"workers": 1}}})
     assert isinstance(executor_for(one_for_scenes, stage, 6), SerialExecutor)
-    from stages.dedup import DedupConfig, DedupStage
-    from stages.split import SplitConfig, SplitStage
-
-    assert isinstance(executor_for(ExecutorParams(workers=2), DedupStage(DedupConfig(), run), 6), SerialExecutor)
-    assert isinstance(executor_for(ExecutorParams(workers=2), SplitStage(SplitConfig(), run), 6), SerialExecutor)
 
 
 def test_model_stages_are_the_ones_ray_keeps_in_actors():

@@ -44,7 +44,7 @@ def code(tmp_path_factory):
     while the module runs would otherwise change the fingerprints between the reference and a trial.)"""
     import functools
 
-    import pipeline.runner
+    import pipeline.stage
     import pipeline.store
     import stages.shard
 
@@ -52,7 +52,7 @@ def code(tmp_path_factory):
     frozen = functools.partial(pipeline.store.code_version, root=snap)
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(bf, "CODE_ROOT", snap)
-        mp.setattr(pipeline.runner, "code_version", frozen)
+        mp.setattr(pipeline.stage, "code_version", frozen)
         mp.setattr(stages.shard, "code_version", frozen)
         yield snap
 

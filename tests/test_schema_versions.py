@@ -61,11 +61,11 @@ def test_the_old_flat_layout_is_refused_with_what_to_do(tmp_path):
 
 
 def test_the_shard_stage_writes_the_version(tmp_path):
-    from stages.shard import ShardConfig, ShardWriter, hf_metadata
+    from stages.shard import ShardConfig, write_shard
 
-    w = ShardWriter(tmp_path, "base", ShardConfig(), hf_metadata())
-    w.add({name: None for name in schemas.SHARD.names} | {"id": "a", "split": "base", "objects": [], "grasps": []})
-    (path,) = w.close()
+    path = tmp_path / "base-00000-of-00001.parquet"
+    write_shard([{name: None for name in schemas.SHARD.names} | {"id": "a", "split": "base", "objects": [], "grasps": []}],
+                path, ShardConfig())
     assert pq.read_schema(path).metadata[schemas.VERSION_KEY] == str(N).encode()
 
 

@@ -31,7 +31,8 @@ import numpy as np
 import schemas
 from pipeline.config import require
 from pipeline.masks import decode_mask
-from pipeline.runner import ChunkContext, Reject, Stage
+from pipeline.chunk import ChunkContext, Reject
+from pipeline.stage import Stage
 from stages.filter.cleaning import jaw_collision, owned
 from stages.filter.torque import grasp_corners, torque_surrogate, torque_surrogate_reference
 

@@ -28,7 +28,8 @@ from pipeline.config import require
 from pipeline.images import ImageDecodeError, decode_image
 from pipeline.masks import decode_mask
 from pipeline.registry import Registry
-from pipeline.runner import ChunkContext, Reject, Stage
+from pipeline.chunk import ChunkContext, Reject
+from pipeline.stage import Stage
 from stages.grasp.antipodal import AntipodalParams
 from stages.grasp.metric import grasp_success  # noqa: F401  (public: the success rule every evaluation uses)
 

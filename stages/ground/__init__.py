@@ -40,7 +40,8 @@ from pipeline.config import require
 from pipeline.images import ImageDecodeError, decode_depth_png, decode_image
 from pipeline.masks import bbox_xyxy, decode_mask, encode_mask
 from pipeline.registry import Registry
-from pipeline.runner import ChunkContext, Reject, Stage
+from pipeline.chunk import ChunkContext, Reject
+from pipeline.stage import Stage
 from pipeline import devices
 from stages.ground.assign import RulesParams, border_share, inside_share, mask_iou, resolve_mask_overlaps
 from stages.ground.review import ReviewParams

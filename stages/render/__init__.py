@@ -40,7 +40,8 @@ from pipeline.config import require
 from pipeline.images import encode_depth_png, encode_png
 from pipeline.masks import encode_mask
 from pipeline.registry import Registry
-from pipeline.runner import ChunkContext, Reject, Stage
+from pipeline.chunk import ChunkContext, Reject
+from pipeline.stage import Stage
 from stages.render.depth import DepthParams, depth_map
 from stages.render.hub import DEVICES, DTYPES, valid_device
 

@@ -45,7 +45,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from pipeline.runner import Reject
+from pipeline.chunk import Reject
 from stages.render import DiffusersParams, Frame
 from stages.render.hub import folder_revision, model_source, placement
 

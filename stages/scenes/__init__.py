@@ -25,7 +25,8 @@ import schemas
 from pipeline.config import require
 from pipeline.ids import sample_id
 from pipeline.registry import Registry
-from pipeline.runner import ChunkContext, Reject, Stage
+from pipeline.chunk import ChunkContext, Reject
+from pipeline.stage import Stage
 from stages.scenes.hf_chat import TransformersParams
 from stages.scenes.llm import PromptParams, RequestRefused
 from stages.scenes.openai_chat import OpenAIParams
