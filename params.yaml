@@ -50,10 +50,13 @@ dedup:                  # keep-first: stages/dedup.py states the rule and its co
   num_layers: 6
   idf: false
   baseline_path: null   # bert_score baseline file: rescale scores when given
-  candidates: 16        # exact BERTScore on the 16 earlier kept scenes nearest by sentence embedding
-                        # (0 = all of them: O(N^2)); bench/bench_dedup.py measures recall per k
+  candidates: 16        # exact BERTScore on at most the 16 earlier scenes nearest by sentence embedding
+  gate: 0.75            # ... among those at pooled cosine >= gate (-1 and candidates 0: all pairs, O(N^2))
+  block: 2048           # scenes per encode / retrieve task (the tasks the executor spreads)
+  cluster_scenes: 2048  # scenes per k-means cluster; the exact scores are computed cluster by cluster
+  sample_scenes: 32768  # the k-means runs on the first this many scenes
   batch_size: 64        # sentences of one token length per encoder pass
-  workers: 1            # encoder processes (1 = in the stage's own); the outputs do not depend on it
+  device: auto          # the encoder's device: auto (cuda when there is one) | cpu | cuda[:N]
 
 render:
   backend: procedural   # procedural | diffusers (text-to-image: no masks, ground needs a segmenter backend)

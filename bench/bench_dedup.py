@@ -1,32 +1,39 @@
-"""Benchmark: dedup at scale (candidate retrieval + exact BERTScore) against all-pairs BERTScore.
+"""Benchmark: dedup at scale (``stages.dedup``: encode, retrieve, cluster, score, decide) on 1 and 2
+workers side by side, against a reference keep-first result and against all-pairs BERTScore.
 
 Usage (from the repository root)::
 
-    OMP_NUM_THREADS=1 python bench/bench_dedup.py [--n 100000] [--ref 2000] [--k 8,16,64] [--workers 2]
+    OMP_NUM_THREADS=1 python bench/bench_dedup.py [--n 100000] [--workers 1,2] [--reference bbc70d1]
+                                                  [--ref 2000] [--tiles]
 
 Scenes are template scenes (``TemplateBackend``, scene i drawn with ``default_rng([seed, i])``); a share
 ``--dup`` of them is replaced by an edited copy of an earlier scene (the same text; words swapped,
 replaced by another scene's words or deleted; a sentence dropped), so some planted copies fall below the
 threshold and some above.
 
-1. Scale (``--n``, first, so the peak memory is its own): ``stages.dedup.find_duplicates`` on N scenes
-   with ``--candidates`` and ``--workers``; wall time, peak RSS of this process and of the largest encoder
-   worker, exact BERTScore evaluations against N^2.
-2. Accuracy (``--ref``): the all-pairs keep-first reference, computed with the exact F1 of every pair
-   (``stages.dedup.bertscore_f1`` on the same token embeddings; checked against
-   ``bert_score.BERTScorer.score`` on a sample of pairs), against ``find_duplicates`` with each k of
-   ``--k``: recall (all-pairs drops found with the same match) and precision (drops that all-pairs makes
-   with the same match). Exit status 1 if the F1 check or a target (recall, precision >= 0.99 at the
-   default k; 100k: <= 15 min, <= 4 GB) fails.
-3. ``--tiles``: the retrieval's tile products in GFLOP/s and what they would take for a million scenes.
+1. Scale (``--n``): ``stages.dedup.keep_first_texts`` on N scenes with each worker count of
+   ``--workers`` (the local pool executor; 1 = in the process), each in a fresh process of its own, one
+   after the other: wall time, peak RSS of the process and of its largest worker, peak scratch (the
+   work folder, sampled every 0.2 s), exact BERTScore evaluations, scenes encoded again to score; the
+   decisions of every worker count must be identical (exit status 1 otherwise).
+2. Reference (``--reference REV``): the keep-first implementation of commit REV (before the stage ran on
+   the executors: top-``--ref-k`` earlier *kept* scenes by pooled cosine, no gate, exact F1; measured
+   equal to all-pairs) on the same N scenes: recall and precision of (1) against it, and its wall time.
+3. Accuracy (``--ref``): the all-pairs keep-first reference, computed with the exact F1 of every pair
+   (``stages.dedup.bertscore_f1``; checked against ``bert_score.BERTScorer.score`` on a sample), against
+   the default configuration and the all-pairs configuration of the stage (``gate -1, candidates 0``).
+4. ``--tiles``: the retrieval's tile products in GFLOP/s and what they would take for a million scenes.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import resource
+import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -110,10 +117,10 @@ def agreement(found: dict, ref: dict) -> tuple[float, float, float]:
     return recall, precision, diff
 
 
-def tile_rates(blocks=(64, 1024, 4096), dims: int = 384, seconds: float = 2.0) -> list[str]:
-    """The retrieval's matrix product (a block of B pooled vectors against a tile of kept ones, as
+def tile_rates(blocks=(1024, 2048, 4096), dims: int = 384, seconds: float = 2.0) -> list[str]:
+    """The retrieval's matrix product (a block of B pooled vectors against a tile of earlier ones, as
     ``stages.dedup`` sizes it) in GFLOP/s on this process's threads, and what the N^2/2 products of a
-    million all-kept scenes would take at that rate (the top-k selection over them comes on top)."""
+    million scenes would take at that rate (the gate and top-k selection over them come on top)."""
     from stages.dedup import _TILE_ELEMENTS
 
     rng = np.random.default_rng(0)
@@ -131,59 +138,158 @@ def tile_rates(blocks=(64, 1024, 4096), dims: int = 384, seconds: float = 2.0) -
     return lines
 
 
+# A separate process samples the work folder's size, so the run keeps a single thread (and forks its pool).
+SAMPLER = """
+import os, sys, time
+root, stop, out = sys.argv[1:4]
+peak = 0
+while not os.path.exists(stop):
+    total = 0
+    for d, _, files in os.walk(root):
+        for f in files:
+            try:
+                total += os.path.getsize(os.path.join(d, f))
+            except OSError:
+                pass
+    peak = max(peak, total)
+    time.sleep(0.2)
+open(out, "w").write(str(peak))
+"""
+
+
+def one_run(n: int, seed: int, dup: float, workers: int, config: DedupConfig, out: str) -> None:
+    """Run (1) in this process and write its figures and decisions to ``out`` (JSON)."""
+    import torch
+
+    from pipeline.executors import LocalPoolExecutor, SerialExecutor
+    from stages.dedup import keep_first_texts
+
+    torch.set_num_threads(1)
+    texts, _ = make_texts(n, seed, dup)
+    work = tempfile.mkdtemp(prefix="bench-dedup-")
+    flags = tempfile.mkdtemp(prefix="bench-dedup-sampler-")
+    stop, peak_file = os.path.join(flags, "stop"), os.path.join(flags, "peak")
+    sampler = subprocess.Popen([sys.executable, "-c", SAMPLER, work, stop, peak_file])
+    executor = LocalPoolExecutor(workers) if workers > 1 else SerialExecutor()
+    stats: dict = {}
+    t0 = time.perf_counter()
+    decisions = keep_first_texts(texts, config, executor=executor, work_dir=work, stats=stats)
+    wall = time.perf_counter() - t0
+    open(stop, "w").close()
+    sampler.wait()
+    with open(peak_file) as f:
+        peak = int(f.read())
+    os.rmdir(work)
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    found = {i: [d.nearest, d.score] for i, d in enumerate(decisions) if not d.kept}
+    with open(out, "w") as f:
+        json.dump({"wall": wall, "rss_main": me.ru_maxrss / 1024, "rss_worker": kids.ru_maxrss / 1024,
+                   "scratch_peak": peak, "stats": stats, "found": found}, f)
+
+
+def reference_run(n: int, seed: int, dup: float, rev: str, k: int, workers: int, out: str) -> None:
+    """(2): the implementation of ``stages/dedup.py`` at commit ``rev`` on the same scenes."""
+    import importlib
+
+    import torch
+
+    torch.set_num_threads(1)
+    src = subprocess.run(["git", "-C", ROOT, "show", f"{rev}:stages/dedup.py"], capture_output=True, text=True,
+                         check=True).stdout
+    folder = tempfile.mkdtemp(prefix="dedup-ref-")
+    with open(os.path.join(folder, "dedup_reference.py"), "w") as f:
+        f.write(src)
+    sys.path.insert(0, folder)  # an importable module: its encoder workers (spawned) import it by name
+    old = importlib.import_module("dedup_reference")
+    texts, _ = make_texts(n, seed, dup)
+    encoder = old.Encoder(old.DedupConfig(workers=workers))
+    t0 = time.perf_counter()
+    found = old.find_duplicates(texts, candidates=k, encoder=encoder, block_size=4096)
+    wall = time.perf_counter() - t0
+    encoder.close()
+    with open(out, "w") as f:
+        json.dump({"wall": wall, "found": {i: list(v) for i, v in found.items()}}, f)
+
+
+def _sub(args: list[str]) -> dict:
+    with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
+        out = f.name
+    subprocess.run([sys.executable, os.path.abspath(__file__), *args, "--out", out], check=True)
+    with open(out) as f:
+        result = json.load(f)
+    os.unlink(out)
+    result["found"] = {int(i): tuple(v) for i, v in result["found"].items()}
+    return result
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=100_000, help="scenes of the scale run (0: skip it)")
+    ap.add_argument("--workers", default="1,2", help="worker counts of the scale run, comma-separated")
+    ap.add_argument("--reference", default=None, help="commit whose stages/dedup.py is the reference (2)")
+    ap.add_argument("--ref-k", type=int, default=16, help="candidates of the reference implementation")
     ap.add_argument("--ref", type=int, default=2000, help="scenes of the all-pairs comparison (0: skip it)")
-    ap.add_argument("--k", default="8,16,64", help="candidates per scene for the comparison, comma-separated")
-    ap.add_argument("--candidates", type=int, default=DedupConfig.candidates, help="candidates of the scale run")
-    ap.add_argument("--workers", type=int, default=2, help="encoder processes of the scale run")
-    ap.add_argument("--block", type=int, default=4096, help="block size (scenes decided together)")
+    ap.add_argument("--gate", type=float, default=DedupConfig.gate)
+    ap.add_argument("--candidates", type=int, default=DedupConfig.candidates)
+    ap.add_argument("--block", type=int, default=DedupConfig.block)
+    ap.add_argument("--cluster", type=int, default=DedupConfig.cluster_scenes, help="dedup.cluster_scenes")
     ap.add_argument("--dup", type=float, default=0.1, help="share of planted near-copies")
     ap.add_argument("--tiles", action="store_true", help="also time the retrieval's tile products")
     ap.add_argument("--threshold", type=float, default=DedupConfig.threshold)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--one", type=int, help=argparse.SUPPRESS)  # internal: one scale run with this many workers
+    ap.add_argument("--reference-one", action="store_true", help=argparse.SUPPRESS)
+    ap.add_argument("--out", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    config = DedupConfig(threshold=args.threshold, gate=args.gate, candidates=args.candidates, block=args.block,
+                         cluster_scenes=args.cluster, device="cpu")
+    if args.one is not None:
+        one_run(args.n, args.seed, args.dup, args.one, config, args.out)
+        return 0
+    if args.reference_one:
+        reference_run(args.n, args.seed, args.dup, args.reference, args.ref_k, max(int(w) for w in args.workers.split(",")), args.out)
+        return 0
     import torch
 
     torch.set_num_threads(1)
-    threads = os.environ.get("OMP_NUM_THREADS", "unset")
     ok = True
-    lines = [f"dedup benchmark: threshold {args.threshold}, block {args.block}, OMP_NUM_THREADS={threads}, "
-             f"{os.cpu_count()} CPUs"]
-
+    lines = [f"dedup benchmark: threshold {args.threshold}, gate {args.gate}, candidates {args.candidates}, "
+             f"block {args.block}, cluster_scenes {args.cluster}, OMP_NUM_THREADS="
+             f"{os.environ.get('OMP_NUM_THREADS', 'unset')}, {os.cpu_count()} CPUs"]
     if args.n:
-        texts, planted = make_texts(args.n, args.seed, args.dup)
-        encoder = Encoder(DedupConfig(workers=args.workers))
-        stats: dict = {}
-        t0 = time.perf_counter()
-        found = find_duplicates(texts, args.threshold, candidates=args.candidates, encoder=encoder,
-                                block_size=args.block, stats=stats)
-        wall = time.perf_counter() - t0
-        encoder.close()
-        me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-        rss, child = me.ru_maxrss / 1024, kids.ru_maxrss / 1024  # Linux: KiB; children: the largest one
-        total = rss + args.workers * child if args.workers > 1 else rss
-        cpu_main, cpu_workers = me.ru_utime + me.ru_stime, kids.ru_utime + kids.ru_stime
-        n2 = args.n * args.n
-        hit = sum(1 for i, j in planted.items() if found.get(i, (None,))[0] == j)
-        lines += [
-            "",
-            f"scale: {args.n} template scenes ({len(planted)} planted near-copies), k = {args.candidates}, "
-            f"{args.workers} encoder workers, block {args.block}",
-            f"  {'wall s':>7} {'CPU s main':>10} {'CPU s workers':>13} {'RSS MB main':>11} {'RSS MB worker':>13} "
-            f"{'RSS MB all':>10} {'exact evals':>12} {'N^2':>15} {'evals/N^2':>9} {'dropped':>7} {'planted found':>13}",
-            f"  {wall:7.0f} {cpu_main:10.0f} {cpu_workers:13.0f} {rss:11.0f} {child:13.0f} {total:10.0f} "
-            f"{stats['exact_pairs']:12,d} {n2:15,d} {stats['exact_pairs'] / n2:9.1e} {len(found):7d} "
-            f"{hit:6d} / {len(planted)}",
-            "  (RSS: peak resident memory; 'all' = main + every worker at the largest worker's peak)",
-        ]
-        if args.n >= 100_000:
-            ok &= wall <= 15 * 60 and total <= 4096
+        common = ["--n", str(args.n), "--seed", str(args.seed), "--dup", str(args.dup), "--gate", str(args.gate),
+                  "--candidates", str(args.candidates), "--block", str(args.block), "--cluster", str(args.cluster),
+                  "--threshold", str(args.threshold)]
+        runs = {int(w): _sub(common + ["--one", w]) for w in args.workers.split(",")}
+        first = next(iter(runs.values()))
+        _, planted = make_texts(args.n, args.seed, args.dup)
+        hit = sum(1 for i, j in planted.items() if first["found"].get(i, (None,))[0] == j)
+        lines += ["", f"scale: {args.n} template scenes ({len(planted)} planted near-copies, {hit} found with "
+                      f"their source)",
+                  f"  {'workers':>7} {'wall s':>8} {'speed-up':>8} {'RSS MB main':>11} {'RSS MB worker':>13} "
+                  f"{'scratch MB':>10} {'B/scene':>7} {'exact evals':>11} {'rescored':>9} {'clusters':>8} "
+                  f"{'dropped':>7} {'same':>5}"]
+        base = runs[min(runs)]["wall"]
+        for w, r in runs.items():
+            same = r["found"] == first["found"]
+            ok &= same
+            st = r["stats"]
+            lines.append(f"  {w:7d} {r['wall']:8.1f} {base / r['wall']:8.2f} {r['rss_main']:11.0f} "
+                         f"{r['rss_worker'] if w > 1 else 0:13.0f} {r['scratch_peak'] / 1e6:10.1f} "
+                         f"{r['scratch_peak'] / args.n:7.0f} {st['exact_pairs']:11,d} {st['rescored']:9,d} "
+                         f"{st['clusters']:8d} {len(r['found']):7d} {str(same):>5}")
+        if args.reference:
+            ref = _sub(common + ["--reference-one", "--reference", args.reference, "--ref-k", str(args.ref_k),
+                                 "--workers", args.workers])
+            recall, precision, diff = agreement(first["found"], ref["found"])
+            lines += [f"  reference ({args.reference}, top-{args.ref_k} earlier kept scenes, no gate, "
+                      f"{max(runs)} encoder workers): {len(ref['found'])} dropped in {ref['wall']:.0f} s; "
+                      f"recall {recall:.5f}, precision {precision:.5f}, max |dF1| {diff:.1e}"]
+            ok &= recall >= 0.999 and precision >= 0.999
 
     if args.ref:
         texts, planted = make_texts(args.ref, args.seed + 1, args.dup)
-        encoder = Encoder(DedupConfig())
+        encoder = Encoder(DedupConfig(device="cpu"))
         f1_diff = check_f1(texts, planted, encoder, 300, np.random.default_rng(args.seed))
         t0 = time.perf_counter()
         ref, pairs = all_pairs(texts, encoder, args.threshold)
@@ -194,20 +300,19 @@ def main(argv=None) -> int:
             f"accuracy: {args.ref} template scenes ({len(planted)} planted near-copies); all-pairs keep-first "
             f"drops {len(ref)} ({pairs:,d} pairs scored in {t_ref:.0f} s)",
             f"  exact F1 vs bert_score BERTScorer.score on 300 pairs: max |diff| = {f1_diff:.1e}",
-            f"  {'k':>4} {'recall':>8} {'precision':>10} {'max |dF1|':>10} {'exact evals':>12} {'N^2':>12} "
-            f"{'evals/N^2':>10} {'s':>6}",
+            f"  {'gate':>5} {'k':>4} {'recall':>8} {'precision':>10} {'max |dF1|':>10} {'exact evals':>12} "
+            f"{'rescored':>9} {'s':>6}",
         ]
-        for k in [int(x) for x in args.k.split(",")]:
+        for gate, k in ((args.gate, args.candidates), (-1.0, 0)):
             stats = {}
             t0 = time.perf_counter()
-            found = find_duplicates(texts, args.threshold, candidates=k, encoder=encoder, block_size=args.block,
-                                    stats=stats)
+            found = find_duplicates(texts, args.threshold, candidates=k, gate=gate, encoder=encoder,
+                                    block_size=args.block, stats=stats)
             dt = time.perf_counter() - t0
             recall, precision, diff = agreement(found, ref)
-            if k == DedupConfig.candidates:
-                ok &= recall >= 0.99 and precision >= 0.99
-            lines.append(f"  {k:4d} {recall:8.4f} {precision:10.4f} {diff:10.1e} {stats['exact_pairs']:12,d} "
-                         f"{args.ref ** 2:12,d} {stats['exact_pairs'] / args.ref ** 2:10.2e} {dt:6.1f}")
+            ok &= recall >= (1.0 if gate <= -1 else 0.999) and precision >= (1.0 if gate <= -1 else 0.999)
+            lines.append(f"  {gate:5.2f} {k:4d} {recall:8.4f} {precision:10.4f} {diff:10.1e} {stats['exact_pairs']:12,d} "
+                         f"{stats['rescored']:9,d} {dt:6.1f}")
     if args.tiles:
         lines += tile_rates()
     print("\n".join(lines))

@@ -50,6 +50,7 @@ class ChunkContext:
     run: RunParams
     lookups: dict[str, dict[str, dict]] = field(default_factory=dict)
     uses_seed: bool = True  # False for stages that do not declare "seed" in ``globals_read``
+    data_dir: Path | None = None  # where the stages' chunk folders are (a stage reading more than ``reads`` gives)
 
     def rng(self, sample_id: str, *extra: object):
         """The generator for this (run seed, sample, stage[, extra])."""
@@ -115,7 +116,7 @@ def compute_chunk(stage: Any, data_dir: Path, out_dir: Path, k: int, fp: str, ro
     data_dir = Path(data_dir)
     store = ChunkStore(Path(out_dir))
     stage.ensure_setup()
-    ctx = ChunkContext(stage.name, k, stage.run, uses_seed="seed" in stage.globals_read)
+    ctx = ChunkContext(stage.name, k, stage.run, uses_seed="seed" in stage.globals_read, data_dir=data_dir)
     for other in stage.reads:
         ctx.lookups[other] = {r["id"]: r for r in ChunkStore(data_dir / other).read(k, stage.read_columns.get(other))
                               .to_pylist()}

@@ -181,6 +181,9 @@ class Executor:
             ordered: bool = False) -> Iterator[dict]:
         raise NotImplementedError
 
+    def close(self) -> None:
+        """Release what the executor keeps between map calls (worker processes)."""
+
 
 class SerialExecutor(Executor):
     """In the stage's own process, one chunk after another (what debug runs and 1 worker use)."""
@@ -239,27 +242,48 @@ class LocalPoolExecutor(Executor):
 
     name = "local"
 
-    def __init__(self, workers: int):
+    def __init__(self, workers: int, keep: bool = False):
         self.workers = workers
+        self.keep = keep  # keep the pool between map calls (until close): one start per run, not per map
+        self._pool = None
+        self._key = None
 
-    def map(self, stage, data_dir, out_dir, tasks, blob=None, ordered=False):
+    def _open(self, stage, data_dir, out_dir, blob, n: int):
         import concurrent.futures as cf
         import multiprocessing as mp
 
-        blob = blob or stage_blob(stage)
-        n = max(1, min(self.workers, len(tasks)))
+        key = (blob, str(data_dir), str(out_dir))
+        if self._pool is not None and self._key == key:
+            return self._pool
+        self.close()
         if start_method() == "fork":
             stage.preload()  # forked workers inherit what it imports (it may start a thread: checked again below)
-        with cf.ProcessPoolExecutor(n, mp_context=mp.get_context(start_method()), initializer=_pool_init,
-                                    initargs=(blob, str(data_dir), str(out_dir))) as pool:
-            futures = [pool.submit(_pool_run, t) for t in tasks]
-            try:
-                for fut in (futures if ordered else cf.as_completed(futures)):
-                    yield fut.result()
-            except BaseException:
-                for f in futures:
-                    f.cancel()
-                raise
+        self._pool = cf.ProcessPoolExecutor(n, mp_context=mp.get_context(start_method()), initializer=_pool_init,
+                                            initargs=(blob, str(data_dir), str(out_dir)))
+        self._key = key
+        return self._pool
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool, self._key = None, None
+
+    def map(self, stage, data_dir, out_dir, tasks, blob=None, ordered=False):
+        import concurrent.futures as cf
+
+        blob = blob or stage_blob(stage)
+        pool = self._open(stage, data_dir, out_dir, blob, self.workers if self.keep else max(1, min(self.workers, len(tasks))))
+        futures = [pool.submit(_pool_run, t) for t in tasks]
+        try:
+            for fut in (futures if ordered else cf.as_completed(futures)):
+                yield fut.result()
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            self.close()
+            raise
+        if not self.keep:
+            self.close()
 
 
 def start_method() -> str:
@@ -395,9 +419,9 @@ class _RayChunkActor:
         return run_task(self.state, task)
 
 
-def executor_for(params: ExecutorParams | None, stage: Any, n_tasks: int) -> Executor:
+def executor_for(params: ExecutorParams | None, stage: Any, n_tasks: int, keep: bool = False) -> Executor:
     """The executor that runs ``n_tasks`` tasks of ``stage`` under ``params`` (serial when there is nothing
-    to spread)."""
+    to spread); ``keep``: a local pool stays up between map calls until closed."""
     if params is None:
         return SerialExecutor()
     params = params.for_stage(stage.name)
@@ -406,4 +430,4 @@ def executor_for(params: ExecutorParams | None, stage: Any, n_tasks: int) -> Exe
     workers = params.workers or available_cores()
     if workers <= 1 or n_tasks <= 1:
         return SerialExecutor()
-    return LocalPoolExecutor(workers)
+    return LocalPoolExecutor(workers, keep)

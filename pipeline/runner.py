@@ -137,11 +137,21 @@ class _Run:
     blob: bytes | None  # the stage as workers get it: pickled before anything in this process set it up
     summary: RunSummary
     t0: float
+    pool: Any = None  # the local pool of this run, kept between its map calls (one start a run)
 
     def runner(self, n_tasks: int, spreadable: bool = True):
         if self.selection.active or not spreadable:
             return SerialExecutor()
-        return executor_for(self.executor, self.stage, n_tasks)
+        chosen = executor_for(self.executor, self.stage, n_tasks, keep=True)
+        if chosen.name != "local":
+            return chosen
+        if self.pool is None:
+            self.pool = chosen
+        return self.pool
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.close()
 
     def map(self, tasks: Sequence[Any], out_dir: Path | None = None, spreadable: bool = True,
             ordered: bool = False) -> Iterator[dict]:
@@ -178,7 +188,10 @@ def run_stage(
         blob = None
     r = _Run(stage, data_dir, out_dir, selection, progress, log or (lambda m: None), executor, blob,
              RunSummary(stage.name, out_dir), time.perf_counter())
-    KINDS[stage.kind](r)
+    try:
+        KINDS[stage.kind](r)
+    finally:
+        r.close()
     r.summary.seconds = time.perf_counter() - r.t0
     if not selection.active:
         s = r.summary

@@ -50,6 +50,8 @@ from pipeline.store import ChunkStore, code_version, fingerprint, write_json, wr
 
 SOURCES = ("split", "dedup", "render", "ground", "grasp", "filter")
 READ_COLUMNS = {"grasp": ["id", "backend", "model"]}  # the candidates themselves come scored from filter
+# the index pass reads no image: their sizes come from Arrow (:func:`media_bytes`)
+INDEX_COLUMNS = {**READ_COLUMNS, "render": ["id", "width", "height", "backend", "model", "params"]}
 MEDIA_COLUMNS = ("image", "depth")  # already-encoded PNGs: stored uncompressed
 
 
@@ -129,6 +131,15 @@ def build_sample(scene: dict, render: dict, ground: dict, filt: dict, split: dic
     return row, dropped
 
 
+def media_bytes(render: pa.Table) -> dict[str, int]:
+    """id -> encoded bytes of the sample's image and depth (0 for a null one), from the Arrow columns."""
+    total = None
+    for c in MEDIA_COLUMNS:
+        n = pc.fill_null(pc.binary_length(pc.struct_field(render.column(c), "bytes")), 0)
+        total = n if total is None else pc.add(total, n)
+    return dict(zip(render.column("id").to_pylist(), total.to_pylist()))
+
+
 def _row_bytes(row: dict) -> int:
     media = sum(len(row[c]["bytes"]) for c in MEDIA_COLUMNS if row.get(c))
     return media + sum(len(o["mask"]["counts"]) + sum(len(p["mask"]["counts"]) for p in o["parts"])
@@ -179,12 +190,19 @@ def layout(index: list[tuple[int, list[dict]]], config: ShardConfig) -> dict[str
     return files
 
 
-def write_shard(rows: list[dict], path: Path, config: ShardConfig) -> None:
-    """One shard file of ``rows`` (schemas.SHARD with the ``datasets`` feature metadata), atomically; media
-    columns uncompressed, ``config.row_group_rows`` rows a row group."""
-    schema = schemas.SHARD.with_metadata(hf_metadata())
-    write_parquet(pa.Table.from_pylist(rows, schema=schema), path, media_columns=MEDIA_COLUMNS,
-                  row_group_size=config.row_group_rows)
+def write_shard(rows: list[dict], path: Path, config: ShardConfig, media: pa.Table | None = None,
+                metadata: dict[bytes, bytes] | None = None) -> None:
+    """One shard file of ``rows`` (schemas.SHARD with the ``datasets`` feature metadata, ``metadata`` if
+    given: :func:`hf_metadata` imports ``datasets``), atomically; media columns uncompressed,
+    ``config.row_group_rows`` rows a row group. ``media``: the rows' image and depth columns as Arrow (the
+    rows then hold None there), so the encoded images are never Python objects."""
+    schema = schemas.SHARD.with_metadata(metadata or hf_metadata())
+    table = pa.Table.from_pylist(rows, schema=schema)
+    if media is not None:
+        for c in MEDIA_COLUMNS:
+            i = schema.get_field_index(c)
+            table = table.set_column(i, schema.field(i), media.column(c).combine_chunks())
+    write_parquet(table, path, media_columns=MEDIA_COLUMNS, row_group_size=config.row_group_rows)
 
 
 def file_name(split: str, i: int, n: int) -> str:
@@ -201,6 +219,7 @@ class ShardFileTask:
     fingerprint: str
     out: str
     version: str
+    metadata: dict  # the shards' schema metadata (hf_metadata(), made once by the plan)
 
     def run(self, state: WorkerState) -> dict:
         stage = state.stage
@@ -212,8 +231,12 @@ class ShardFileTask:
             record = {}
         if record.get("fingerprint") == self.fingerprint and path.is_file() and path.stat().st_size == record.get("bytes"):
             return {"files": [self.name], "rows": record["rows"], "written": False}
-        rows = [row for k, ids in self.parts for row in stage.build_rows(state.data_dir, k, ids, self.version)]
-        write_shard(rows, path, stage.config)
+        rows, media = [], []
+        for k, ids in self.parts:
+            part_rows, part_media = stage.build_rows(state.data_dir, k, ids, self.version)
+            rows += part_rows
+            media.append(part_media)
+        write_shard(rows, path, stage.config, pa.concat_tables(media) if media else None, self.metadata)
         write_json({"fingerprint": self.fingerprint, "bytes": path.stat().st_size, "rows": len(rows)}, record_path)
         return {"files": [self.name], "rows": len(rows), "written": True}
 
@@ -223,7 +246,7 @@ class ShardStage(SinkStage):
     globals_read = ("seed",)
     upstream = "split"
     reads = tuple(s for s in SOURCES if s != "split")
-    read_columns = READ_COLUMNS
+    read_columns = INDEX_COLUMNS
     config_cls = ShardConfig
     schema = INDEX
     spread_outputs = True
@@ -243,32 +266,40 @@ class ShardStage(SinkStage):
                             self.run.seed, version)
 
     def process(self, rows: list[dict], ctx: ChunkContext):
-        """The index pass: whether each sample ships, its split and size; what does not ship, a reject."""
+        """The index pass: whether each sample ships, its split and size; what does not ship, a reject.
+        Built without the images (the row's size counts their encoded lengths)."""
+        media = media_bytes(ChunkStore(ctx.data_dir / "render").read(ctx.chunk, ["id", *MEDIA_COLUMNS]))
+
+        def lookup(stage: str, sid: str) -> dict:
+            row = ctx.lookup(stage, sid)
+            return {**row, "image": None, "depth": None} if stage == "render" else row
+
         for split_row in rows:
             sid = split_row["id"]
-            row, dropped = self._sample(split_row, ctx.lookup, self._version)
+            row, dropped = self._sample(split_row, lookup, self._version)
             yield from (Reject(sid, r, d, item=item) for item, r, d in dropped)
             if row is None:
                 yield Reject(sid, "nothing_to_ship", "no object with a category and an instruction left")
             else:
-                yield {"id": sid, "split": row["split"], "bytes": _row_bytes(row)}
+                yield {"id": sid, "split": row["split"], "bytes": _row_bytes(row) + media[sid]}
 
-    def build_rows(self, data_dir: Path, k: int, ids: tuple[str, ...], version: str) -> list[dict]:
-        """The shard rows of samples ``ids`` (in this order) of chunk ``k``: only their rows are decoded."""
+    def build_rows(self, data_dir: Path, k: int, ids: tuple[str, ...], version: str) -> tuple[list[dict], pa.Table]:
+        """The shard rows of samples ``ids`` (in this order) of chunk ``k``, their image and depth left None,
+        and those columns for the same rows as Arrow (:func:`write_shard` puts them in)."""
         want = pa.array(list(ids), pa.string())
         tables = {}
         for s in SOURCES:
-            t = ChunkStore(Path(data_dir) / s).read(k, READ_COLUMNS.get(s))
+            t = ChunkStore(Path(data_dir) / s).read(k, INDEX_COLUMNS.get(s))
             tables[s] = {r["id"]: r for r in t.filter(pc.is_in(t.column("id"), value_set=want)).to_pylist()}
+        render = ChunkStore(Path(data_dir) / "render").read(k, ["id", *MEDIA_COLUMNS])
+        where = {sid: i for i, sid in enumerate(render.column("id").to_pylist())}
+        media = render.select(list(MEDIA_COLUMNS)).take(pa.array([where[sid] for sid in ids], pa.int64()))
 
         def lookup(s: str, sid: str) -> dict:
-            return tables[s][sid]
+            row = tables[s][sid]
+            return {**row, "image": None, "depth": None} if s == "render" else row
 
-        out = []
-        for sid in ids:
-            row, _ = self._sample(tables["split"][sid], lookup, version)
-            out.append(row)
-        return out
+        return [self._sample(tables["split"][sid], lookup, version)[0] for sid in ids], media
 
     def _index(self, ledger: Path) -> list[tuple[int, list[dict]]]:
         store = ChunkStore(ledger)
@@ -283,14 +314,18 @@ class ShardStage(SinkStage):
         ledger = ChunkStore(ctx.ledger)
         base = fingerprint({"chunks": [ledger.manifest(k)["fingerprint"] for k in ledger.chunks()],
                             "config": self.identity(), "out": str(ctx.out)})
-        version = pipeline_version()
+        version, metadata = pipeline_version(), hf_metadata()
+        index = self._index(ctx.ledger)
+        size = {r["id"]: r["bytes"] for _, rows in index for r in rows}
         tasks = []
-        for split, files in layout(self._index(ctx.ledger), self.config).items():
+        for split, files in layout(index, self.config).items():
             for i, parts in enumerate(files):
                 name = file_name(split, i, len(files))
                 frozen = tuple((k, tuple(ids)) for k, ids in parts)
-                tasks.append(ShardFileTask(name, frozen, fingerprint([base, name, frozen]), str(ctx.out.resolve()), version))
-        return tasks
+                task = ShardFileTask(name, frozen, fingerprint([base, name, frozen]), str(ctx.out.resolve()), version,
+                                     metadata)
+                tasks.append((-sum(size[i] for _, ids in parts for i in ids), name, task))
+        return [t for *_, t in sorted(tasks)]  # the largest files first: the workers finish together
 
     def finish(self, ctx: SinkContext, records: list[dict]) -> dict:
         files = sorted(f for r in records for f in r["files"])

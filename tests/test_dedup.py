@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import stages.dedup as dd
-from stages.dedup import DedupConfig, Encoded, KeepFirst, bertscore_f1, find_duplicates
+from stages.dedup import DedupConfig, Encoded, bertscore_f1, find_duplicates, keep_first_texts
 
 WORDS = [f"w{i}" for i in range(40)]
 
@@ -34,15 +34,21 @@ def words(*idx: int) -> str:
     return " ".join(WORDS[i] for i in idx)
 
 
-def decide(texts, threshold=0.85, candidates=64, blocks=None):
-    """Decisions for ``texts`` fed to one KeepFirst in blocks of the given sizes (default: one block)."""
-    blocks = blocks or [len(texts)]
-    out, s = [], 0
-    with KeepFirst(len(WORDS), threshold, candidates) as index:
-        for b in blocks:
-            out += index.decide(bow(texts[s:s + b]))
-            s += b
-        return out, index.exact_pairs
+class Bow:
+    """A stand-in for the encoder: bag-of-words encodings (:func:`bow`), no baseline."""
+
+    baseline = None
+    dim = len(WORDS)
+
+    def encode(self, texts):
+        return bow(list(texts))
+
+
+def decide(texts, threshold=0.85, candidates=64, block=4096, gate=-1.0):
+    """Decisions for ``texts`` in blocks of ``block`` scenes (no gate by default); and the exact pairs."""
+    stats = {}
+    config = DedupConfig(threshold=threshold, candidates=candidates, block=block, gate=gate)
+    return keep_first_texts(texts, config, encoder=Bow(), stats=stats), stats["exact_pairs"]
 
 
 A = words(*range(8))  # eight words: weights 1/8, so the F1 values below are exact in float32
@@ -87,25 +93,25 @@ def test_equal_scores_and_equal_cosines_go_to_the_earliest_kept_scene(monkeypatc
     # four words: pooled entries 1/2, so every cosine and F1 is exact and copies tie exactly (a cosine
     # computed in two different matrix products may otherwise differ in its last bit)
     copies = [words(0, 1, 2, 3)] * 40  # more ties than numpy's small-array (stable) sorts see
-    for blocks in ([40], [1, 39], [13, 14, 13], [1] * 40):
-        d, pairs = decide(copies, threshold=1.0, candidates=1, blocks=blocks)  # F1 = 1 is not above 1: kept
-        assert all(x.kept for x in d) and [x.nearest for x in d] == [None] + [0] * 39, blocks
+    for block in (40, 1, 13, 7):
+        d, pairs = decide(copies, threshold=1.0, candidates=1, block=block)  # F1 = 1 is not above 1: kept
+        assert all(x.kept for x in d) and [x.nearest for x in d] == [None] + [0] * 39, block
         assert pairs == 39  # one candidate each: the first copy
-    for candidates, blocks in ((0, [40]), (3, [1] * 40), (3, [13, 14, 13])):  # equal F1: the first copy
-        d, _ = decide(copies, threshold=1.0, candidates=candidates, blocks=blocks)
-        assert [x.nearest for x in d] == [None] + [0] * 39, (candidates, blocks)
+    for candidates, block in ((0, 40), (3, 1), (3, 13)):  # equal F1: the first copy
+        d, _ = decide(copies, threshold=1.0, candidates=candidates, block=block)
+        assert [x.nearest for x in d] == [None] + [0] * 39, (candidates, block)
 
 
 def test_equal_scores_go_to_the_earlier_scene_whatever_the_retrieval_order():
     q = words(0, 1, 2, 3)
     early = words(0, 0, 0, 0, 1, 2, 8, 9)  # F1 with q: P = 3/4, R = 6/8, so 0.75; cosine 0.67
     late = words(0, 1, 2, 10)  # F1 with q 0.75 too, cosine 0.75: retrieved first
-    d, _ = decide([early, late, q], threshold=0.8, candidates=2, blocks=[2, 1])
+    d, _ = decide([early, late, q], threshold=0.8, candidates=2, block=2)
     assert all(x.kept for x in d) and (d[2].nearest, d[2].score) == (0, 0.75)
 
 
-def test_retrieval_is_the_exact_top_k_among_kept_scenes(monkeypatch):
-    monkeypatch.setattr(dd, "_TILE_ELEMENTS", 50)
+def test_retrieval_is_the_exact_top_k_among_earlier_scenes_above_the_gate(monkeypatch):
+    monkeypatch.setattr(dd, "_TILE_ELEMENTS", 50)  # tiles of a few scenes: every merge path
     rng = np.random.default_rng(3)
 
     def units(n):  # four entries +-1/2, the rest 0: unit norm, and every cosine is a multiple of 1/4, exactly
@@ -114,51 +120,59 @@ def test_retrieval_is_the_exact_top_k_among_kept_scenes(monkeypatch):
             row[rng.choice(8, 4, replace=False)] = rng.choice([-0.5, 0.5], 4)
         return v
 
-    stored, q = units(300), units(9)  # many exact ties
-    with KeepFirst(8, 0.85, 7) as index:
-        one = np.zeros((1, 8), np.float32)
-        for row in stored:  # one token each: retrieval only looks at the pooled vectors
-            index.add(Encoded(one, np.ones(1, np.float32), np.array([0, 1]), row[None]))
-        vals, pos = index._nearest(q, 7)
-    sims = q @ stored.T
-    for r in range(len(q)):
-        want = np.lexsort((np.arange(300), -sims[r]))[:7]  # highest cosine, then the earlier scene
-        assert sorted(pos[r]) == sorted(want)
-        np.testing.assert_array_equal(np.sort(vals[r]), np.sort(sims[r, want]))
+    pooled = units(60)  # many exact ties
+    blocks = [pooled[s:s + 16] for s in range(0, 60, 16)]
+    sims = pooled @ pooled.T
+    for k, gate in ((7, -1.0), (7, 0.25), (0, 0.5)):
+        got: dict[int, list[int]] = {}
+        for b, q in enumerate(blocks):
+            rows, cols = dd.retrieve(q, 16 * b, lambda p: blocks[p], b, 16, k, gate)
+            assert np.all(cols < rows)  # earlier scenes only
+            for r, c in zip(rows.tolist(), cols.tolist()):
+                got.setdefault(r, []).append(c)
+        for i in range(60):
+            earlier = [j for j in range(i) if sims[i, j] >= gate]
+            want = sorted(sorted(earlier, key=lambda j: (-sims[i, j], j))[: k or None])  # then the earlier
+            assert got.get(i, []) == want, (k, gate, i)
 
 
 def test_candidates_bound_the_exact_evaluations():
     texts = [A, D, words(*range(10, 18)), words(*range(32, 40)), B, C]
-    d_all, pairs_all = decide(texts, candidates=0)  # every earlier kept scene
-    assert pairs_all == 0 + 1 + 2 + 3 + 4 + 4  # B is dropped, so C meets 4 kept scenes
+    d_all, pairs_all = decide(texts, candidates=0)  # every earlier scene, kept or not
+    assert pairs_all == 0 + 1 + 2 + 3 + 4 + 5
     d_k, pairs_k = decide(texts, candidates=2)
     assert pairs_k == 0 + 1 + 2 + 2 + 2 + 2
     assert [(x.kept, x.nearest) for x in d_k] == [(x.kept, x.nearest) for x in d_all]  # the nearest suffices
 
 
+def test_the_gate_prunes_candidates_by_pooled_cosine():
+    # B's pooled cosine with A is 7/8 and C's 6/8 (one-hot words, eight each): a gate of 0.8 keeps A as B's
+    # candidate and leaves C without any (so C is kept, with no nearest scene)
+    d, pairs = decide([A, B, C], threshold=0.7, gate=0.8)
+    assert pairs == 2  # B-A and C-B (7/8), not C-A (6/8)
+    assert [x.kept for x in d] == [True, False, True] and d[2].nearest is None and d[2].score is None
+    d, pairs = decide([A, B, C], threshold=0.7, gate=-1.0)
+    assert pairs == 3 and [x.kept for x in d] == [True, False, False] and d[2].nearest == 0  # C ~ A: 0.75
+
+
 def test_block_boundaries_do_not_change_decisions():
     texts = [A, D, B, words(*range(10, 18)), C, words(*range(10, 17), 35), A, D]
     ref, _ = decide(texts)
-    for blocks in ([1] * 8, [3, 5], [2, 2, 2, 2], [7, 1]):
-        d, _ = decide(texts, blocks=blocks)
-        assert d == ref, blocks
+    for block in (1, 3, 2, 7):
+        d, _ = decide(texts, block=block)
+        assert d == ref, block
 
 
-def test_kept_embeddings_live_in_unlinked_files_in_the_work_dir(tmp_path):
-    import os
-
-    with KeepFirst(len(WORDS), 0.85, 4, work_dir=str(tmp_path)) as index:
-        index.decide(bow([A, B, D]))  # A and D are kept
-        assert not list(tmp_path.iterdir())  # open but unlinked: a killed run leaves nothing behind
-        sizes = {name: os.fstat(spill._fd).st_size for name, spill in (("pooled", index._pooled), ("tokens", index._tokens))}
-        assert sizes == {"pooled": 2 * 40 * 4, "tokens": (8 + 8) * (40 + 1) * 4}  # per token: weight, D
-        # what was spilled reads back as it was written
-        tok = np.empty((8, 40), np.float32)
-        w = np.empty(8, np.float32)
-        index._tokens.read_into(index._start[1], w, tok)
-        np.testing.assert_array_equal(tok, bow([D]).tokens)
-        np.testing.assert_array_equal(w, bow([D]).weights)
-    assert not list(tmp_path.iterdir())  # closed: deleted
+def test_keep_first_by_hand():
+    # pairs (q, c, f1) sorted by (q, c); scene 1 drops against 0; 2's best kept candidate is 0 (1 is dropped)
+    q, c, f1 = np.array([1, 2, 2, 3]), np.array([0, 0, 1, 2]), np.array([0.9, 0.6, 0.95, 0.86])
+    kept = np.zeros(4, bool)
+    d = dd.keep_first([0, 1, 2, 3], q, c, f1, 0.85, kept)
+    assert [d[i].kept for i in range(4)] == [True, False, True, False] and kept.tolist() == [True, False, True, False]
+    assert (d[2].nearest, d[2].score) == (0, 0.6) and (d[3].nearest, d[3].score) == (2, 0.86)
+    kept = np.array([True, True, False, False])  # a resumed run: 0 and 1 decided (kept) before
+    d = dd.keep_first([2, 3], q, c, f1, 0.85, kept)
+    assert not d[2].kept and d[2].nearest == 1 and d[3].kept and d[3].nearest is None
 
 
 def test_config_ranges():
@@ -166,16 +180,18 @@ def test_config_ranges():
         DedupConfig(threshold=0.0)
     with pytest.raises(ValueError, match="candidates"):
         DedupConfig(candidates=-1)
-    with pytest.raises(ValueError, match="workers"):
-        DedupConfig(workers=0)
+    with pytest.raises(ValueError, match="gate"):
+        DedupConfig(gate=1.5)
+    with pytest.raises(ValueError, match="block"):
+        DedupConfig(block=0)
+    with pytest.raises(ValueError, match="device"):
+        DedupConfig(device="tpu")
 
 
 # --- the real encoder ----------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def encoder():
-    enc = dd.Encoder(DedupConfig())
-    yield enc
-    enc.close()
+    yield dd.Encoder(DedupConfig())
 
 
 PLANTED = [  # (text, index of the earlier text it nearly copies, or None)
@@ -245,8 +261,8 @@ def test_find_duplicates_agrees_with_all_pairs_bert_score(encoder):
         else:
             kept.append(i)
     assert 5 <= len(ref) <= 15  # the test means something: drops, and edited copies that stay
-    for candidates in (0, 4):  # all earlier kept scenes; the 4 nearest
-        got = find_duplicates(texts, candidates=candidates, encoder=encoder, block_size=16)
+    for candidates, gate in ((0, -1.0), (4, DedupConfig.gate)):  # every earlier scene; the default retrieval
+        got = find_duplicates(texts, candidates=candidates, gate=gate, encoder=encoder, block_size=16)
         assert {i: j for i, (j, _) in got.items()} == {i: j for i, (j, _) in ref.items()}
         np.testing.assert_allclose([got[i][1] for i in ref], [ref[i][1] for i in ref], atol=1e-5)
 
@@ -262,11 +278,10 @@ def test_encodings_do_not_depend_on_the_batch_and_runs_repeat(encoder):
     first = find_duplicates(texts, 0.7, encoder=encoder)
     assert first and find_duplicates(texts, 0.7, encoder=encoder) == first
     assert find_duplicates(texts, 0.7, encoder=encoder, block_size=3) == first
-    pool = dd.Encoder(DedupConfig(workers=2))
-    try:
-        assert find_duplicates(texts, 0.7, encoder=pool, block_size=8) == first  # worker processes: same bits
-    finally:
-        pool.close()
+    from pipeline.executors import LocalPoolExecutor
+
+    pool = LocalPoolExecutor(2)  # worker processes with encoders of their own: the same bits
+    assert find_duplicates(texts, 0.7, executor=pool, block_size=8) == first
 
 
 @pytest.mark.slow
@@ -296,12 +311,14 @@ def test_stage_matches_find_duplicates_and_resumes_to_the_same_bytes(tmp_path, e
 
     run = RunParams(seed=4, chunk_size=4)
     run_stage(ScenesStage(ScenesConfig(num_scenes=24), run), tmp_path, progress=False)
-    config = DedupConfig(threshold=0.5, candidates=3)  # template scenes rarely reach 0.85: lower it
+    # template scenes rarely reach 0.85: lower it, with no gate; blocks of 5 scenes across chunks of 4
+    config = DedupConfig(threshold=0.5, candidates=3, gate=-1.0, block=5)
     s = run_stage(DedupStage(config, run), tmp_path, progress=False)
+    assert not (tmp_path / "dedup" / "_work").exists()  # the scratch is gone once the decisions are made
     store = ChunkStore(tmp_path / "dedup")
     up = ChunkStore(tmp_path / "scenes")
     scenes = [r for k in up.chunks() for r in up.read(k).to_pylist()]
-    found = find_duplicates([r["description"] for r in scenes], 0.5, candidates=3, encoder=encoder, block_size=4)
+    found = find_duplicates([r["description"] for r in scenes], config=config, encoder=encoder)
     assert s.n_rejected == len(found) > 0
     rejects = [r for k in store.chunks() for r in store.read_rejects(k).to_pylist()]
     want = {scenes[i]["id"]: scenes[j]["id"] for i, (j, _) in found.items()}
@@ -315,7 +332,7 @@ def test_stage_matches_find_duplicates_and_resumes_to_the_same_bytes(tmp_path, e
 
     before = tree()
     for k in (3, 4, 5):
-        os.remove(store.manifest_path(k))  # chunks 3.. lost: a new process re-encodes chunks 0-2's kept scenes
+        os.remove(store.manifest_path(k))  # chunks 3.. lost: chunks 0-2 are read back, their scenes re-encoded
     s = run_stage(DedupStage(config, run), tmp_path, progress=False)
     assert s.computed_in == 12 and s.chunks_skipped == 3
     assert tree() == before

@@ -42,3 +42,49 @@ def test_config_ranges():
 
     with pytest.raises(ValueError, match="max_rows"):
         ShardConfig(max_rows=0)
+
+
+def test_the_file_plan_by_hand():
+    from stages.shard import layout
+
+    def rows(*items):  # (id, split, bytes)
+        return [{"id": i, "split": s, "bytes": b} for i, s, b in items]
+
+    index = [(0, rows(("a", "base", 400), ("b", "new", 100), ("c", "base", 500))),
+             (1, rows(("d", "base", 200), ("e", "base", 2000), ("f", "new", 100))),
+             (2, rows(("g", "base", 10), ("h", "new", 100), ("i", "new", 100)))]
+    files = layout(index, ShardConfig(max_rows=2, max_bytes=1000))
+    # base: a+c (900 B, 2 rows: full), then d (e would pass 1000 B), then e alone (over max_bytes itself), then g
+    assert files["base"] == [[(0, ["a", "c"])], [(1, ["d"])], [(1, ["e"])], [(2, ["g"])]]
+    # new: two rows a file, ids in order across chunks
+    assert files["new"] == [[(0, ["b"]), (1, ["f"])], [(2, ["h", "i"])]]
+    assert layout([], ShardConfig()) == {"base": [], "new": []}
+
+
+def test_a_rerun_after_a_kill_rewrites_only_the_unfinished_files(tmp_path):
+    """Shard files are whole-file tasks with records: a run killed after some files were written keeps them;
+    the rerun writes the rest (and the card and record, last) and ends with the bytes of a full run."""
+    import json
+
+    from pipeline.cli import main
+
+    params = tmp_path / "params.yaml"
+    params.write_text("seed: 2\nchunk_size: 3\nscenes: {num_scenes: 9}\nrender: {width: 96, height: 96}\n"
+                      f"shard: {{out_dir: {tmp_path / 'shards'}, max_rows: 2}}\ngrasp: {{backend: antipodal}}\n")
+    for stage in ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard"):
+        assert main(["--params", str(params), "run", stage, "--data", str(tmp_path / "data"), "--no-progress"]) == 0
+    files = sorted((tmp_path / "shards" / "data").glob("*.parquet"))
+    assert len(files) >= 3
+    full = {p.name: p.read_bytes() for p in files} | {"README.md": (tmp_path / "shards" / "README.md").read_bytes()}
+    # the state a kill leaves after the first file: no card, no outputs record, the other files missing
+    (tmp_path / "data" / "shard" / "outputs.json").unlink()
+    (tmp_path / "shards" / "README.md").unlink()
+    for p in files[1:]:
+        p.unlink()
+    kept = files[0].stat().st_mtime_ns
+    assert main(["--params", str(params), "run", "shard", "--data", str(tmp_path / "data"), "--no-progress"]) == 0
+    assert files[0].stat().st_mtime_ns == kept  # finished before the kill: not written again
+    again = {p.name: p.read_bytes() for p in sorted((tmp_path / "shards" / "data").glob("*.parquet"))}
+    assert again | {"README.md": (tmp_path / "shards" / "README.md").read_bytes()} == full
+    record = json.loads((tmp_path / "data" / "shard" / "outputs.json").read_text())
+    assert set(record["files"]) == {f"data/{n}" for n in again} | {"README.md"}
