@@ -12,7 +12,7 @@ stages:
       - data/scenes: {persist: true, cache: false}
   dedup:
     cmd: python -m pipeline run dedup
-    deps: [pipeline, schemas, stages/__init__.py, stages/dedup.py, data/scenes]
+    deps: [pipeline, schemas, stages/__init__.py, stages/dedup, data/scenes]
     params: [dedup]
     outs:
       - data/dedup: {persist: true, cache: false}

@@ -1,0 +1,240 @@
+"""Stage 2, dedup: drop scenes whose description is a near-duplicate of an earlier kept one.
+
+Rule (paper Sec. 3.2), keep-first: scenes are taken in index order; a scene is **dropped** iff its
+BERTScore F1 against some earlier **kept** scene is above ``dedup.threshold`` (0.85, strict), and it is
+then **matched** to the earlier kept scene with the highest F1 (equal F1: the earlier scene). Dropped
+scenes never count as earlier scenes, so in a chain A ~ B ~ C where B is dropped, C is compared with A
+only. Which of two near-duplicates survives does not depend on chunking.
+
+BERTScore: bert_score's model, tokenizer and idf weights with a local encoder (default: the packaged
+all-MiniLM-L6-v2, 6 layers; raw F1, no idf, no baseline rescaling, both available as params), and its
+greedy cosine matching, computed by :func:`bertscore_f1` (the library's values: 2e-7 apart measured,
+1e-5 checked by the tests).
+
+At scale (1e5-1e6 scenes; N scenes, D = 384 dims, L ~ 50 tokens a scene), in fixed blocks of
+``dedup.block`` scenes (positions in index order; the blocks, clusters and tasks, and so every computed
+bit, do not depend on the chunk size, the workers or the executor), as tasks the executor spreads
+(:mod:`pipeline.stage`; a local pool, or Ray actors that keep the encoder):
+
+1. **Encode** each block (:class:`EncodeTask`): the mean-pooled sentence embeddings (unit norm, float32)
+   and the texts go to the scratch folder: 1.5 KB + the text, about 1.9 KB a scene (no token
+   embeddings). Sentences of the same token length share a batch, unpadded, so a sentence's embeddings
+   do not depend on the others in its batch.
+2. **Retrieve** for each block (:class:`RetrieveTask`): a scene's candidates are the ``candidates``
+   earlier scenes (kept or not: the decision comes later) with the highest pooled cosine among those
+   whose cosine reaches ``dedup.gate`` (equal cosines: the earlier scene; ``candidates = 0``: all that
+   reach the gate). The block is compared with every block up to it, tile by tile: N^2 D / 2
+   multiply-adds in all, spread over the blocks; no N x N matrix. The task also gives each scene its
+   cluster: the nearest of ``N / cluster_scenes`` centroids of a spherical k-means on the pooled
+   embeddings of the first ``sample_scenes`` scenes (:func:`kmeans`, run here with no random draw).
+3. **Score** each cluster (:class:`ScoreTask`): the exact BERTScore F1 of every pair whose scene is in
+   it. The scenes of those pairs, the cluster's own and the candidates from other clusters, are encoded
+   here, token embeddings and all, each once per cluster: since near neighbours mostly share a cluster,
+   a scene is encoded about twice in all (step 1 and here), whatever N, and no token embedding is stored.
+4. **Decide** (:func:`keep_first`, in the stage's process): in index order, a scene is dropped iff a
+   *kept* candidate scores above the threshold, matched to the best-scoring kept candidate (equal: the
+   earliest). A kept scene's ``nearest_id`` / ``nearest_score`` are its best kept candidate's (null when
+   no earlier scene reaches the gate). O(N + pairs) time and memory.
+
+Exactness: the rule is applied exactly to the retrieved pairs; the clusters only group the work. A
+near-duplicate pair is missed only if its pooled cosine is below the gate (pairs of template scenes above
+F1 0.85 were measured at pooled cosine >= 0.83; the gate is 0.75) or if more than ``candidates`` earlier
+scenes are closer. ``bench/bench_dedup.py`` measures recall and precision against the previous
+implementation (top-16 earlier kept scenes, no gate) and against all pairs. ``gate = -1, candidates = 0``
+scores every earlier scene: the all-pairs rule itself, O(N^2) pairs.
+
+The scratch folder (``_work/`` in the stage's output folder, on storage every worker sees) keeps
+finished encode and retrieve tasks, so a killed run resumes them; it is removed once the decisions are
+made. A killed run's scratch is at most the 1.9 KB a scene above plus its candidate pairs.
+
+Files: ``encoder.py`` (the encoder, exact F1), ``retrieval.py`` (candidates, k-means), ``tasks.py``
+(the tasks and their scratch), ``steps.py`` (the steps in order and the decision); here, the config, the
+stage and :func:`find_duplicates`.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+import schemas
+from pipeline.chunk import ChunkContext, Reject
+from pipeline.config import require
+from pipeline.stage import WholeContext, WholeInputStage
+from pipeline.store import fingerprint
+from stages.dedup.encoder import Encoded, Encoder, bertscore_f1
+from stages.dedup.retrieval import kmeans, nearest_centroid, retrieve
+from stages.dedup.steps import Decision, keep_first, run_steps
+from stages.dedup.tasks import BlockSource
+
+__all__ = ["DedupConfig", "DedupStage", "Decision", "Encoded", "Encoder", "bertscore_f1", "find_duplicates",
+           "keep_first", "keep_first_texts", "kmeans", "nearest_centroid", "retrieve"]
+
+
+@dataclass(frozen=True)
+class DedupConfig:
+    threshold: float = 0.85
+    model: str | None = None  # local encoder path; null = packaged all-MiniLM-L6-v2
+    num_layers: int = 6
+    idf: bool = False
+    baseline_path: str | None = None  # a bert_score baseline TSV: rescale scores with it
+    candidates: int = 16  # exact BERTScore on at most the k nearest earlier scenes; 0 = all that reach the gate
+    gate: float = 0.75  # ... whose pooled cosine is at least this; -1 = no gate (with candidates 0: all pairs)
+    block: int = 2048  # scenes per encode / retrieve task
+    cluster_scenes: int = 2048  # scenes per cluster of the exact scoring (k-means on the pooled embeddings)
+    sample_scenes: int = 32768  # k-means runs on the first this many scenes
+    batch_size: int = 64  # sentences (of one token length) per encoder forward pass
+    device: str = "auto"  # auto (cuda when there is one) | cpu | cuda[:N]
+
+    def __post_init__(self) -> None:
+        from pipeline.devices import DEVICES, valid_device
+
+        require(0.0 < self.threshold <= 1.0, "threshold", f"must be in (0, 1], got {self.threshold}")
+        require(1 <= self.num_layers <= 48, "num_layers", f"must be in [1, 48], got {self.num_layers}")
+        require(self.candidates >= 0, "candidates", f"must be >= 0, got {self.candidates}")
+        require(-1.0 <= self.gate <= 1.0, "gate", f"must be in [-1, 1], got {self.gate}")
+        require(self.block >= 1, "block", f"must be >= 1, got {self.block}")
+        require(self.cluster_scenes >= 1, "cluster_scenes", f"must be >= 1, got {self.cluster_scenes}")
+        require(self.sample_scenes >= 1, "sample_scenes", f"must be >= 1, got {self.sample_scenes}")
+        require(self.batch_size >= 1, "batch_size", f"must be >= 1, got {self.batch_size}")
+        require(valid_device(self.device), "device", f"must be {DEVICES}, got {self.device!r}")
+
+
+def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Encoder | None = None, executor=None,
+                     work_dir: str | None = None, stats: dict | None = None) -> list[Decision]:
+    """The keep-first decision of every text (module docstring), in blocks of ``config.block``: what the
+    stage decides for the same texts. ``encoder``: used in this process (default: one built from
+    ``config``; with ``idf``, weights over ``texts``); ``executor``: a :mod:`pipeline.executors` executor
+    for the tasks, whose workers build their own encoder from ``config`` (default: this process).
+    ``work_dir``: where the scratch folder is made (default: the system temp dir). ``stats``, if given,
+    receives ``exact_pairs``, ``encoded``, ``rescored`` (scenes encoded again to score), ``clusters``,
+    ``score_tasks`` and ``kept``."""
+    from pipeline.config import RunParams
+    from pipeline.executors import SerialExecutor
+
+    stage = DedupStage(config, RunParams())
+    executor = executor or SerialExecutor()
+    texts = list(texts)
+    idf = (encoder or Encoder(config)).idf_of(texts) if config.idf else None
+    if encoder is not None and executor.name == "serial":
+        stage.encoder, stage._ready = encoder, True
+    with tempfile.TemporaryDirectory(prefix="dedup-", dir=work_dir) as tmp:
+        sources = [BlockSource(texts=tuple(texts[s:s + config.block])) for s in range(0, len(texts), config.block)]
+
+        def run_map(tasks):
+            return executor.map(stage, Path(tmp), Path(tmp), tasks, ordered=True)
+
+        decided = run_steps(sources, len(texts), config, Path(tmp) / "work", run_map, idf, "keep_first_texts",
+                       range(len(texts)), np.zeros(len(texts), bool), stats)
+    return [decided[i] for i in range(len(texts))]
+
+
+def find_duplicates(texts: Sequence[str], threshold: float = 0.85, *, candidates: int = DedupConfig.candidates,
+                    gate: float = DedupConfig.gate, block_size: int = DedupConfig.block,
+                    config: DedupConfig | None = None, **kwargs) -> dict[int, tuple[int, float]]:
+    """Keep-first near-duplicates of ``texts``: {dropped index: (index of the kept text it duplicates,
+    their BERTScore F1)}. ``config`` (default: ``DedupConfig`` with the given threshold, candidates, gate
+    and block); ``kwargs``: those of :func:`keep_first_texts`."""
+    config = config or DedupConfig(threshold=threshold, candidates=candidates, gate=gate, block=block_size)
+    decisions = keep_first_texts(texts, config, **kwargs)
+    return {i: (d.nearest, d.score) for i, d in enumerate(decisions) if not d.kept}
+
+
+class DedupStage(WholeInputStage):
+    """Whole-input (prefix): chunk k's decisions depend on the scenes of chunks <= k. :meth:`prepare` runs
+    steps 1-3 for every chunk to compute, as tasks on the executor (a model stage: Ray keeps the encoder
+    in actors); the status of scenes in up-to-date chunks comes from their outputs."""
+
+    name = "dedup"
+    upstream = "scenes"
+    config_cls = DedupConfig
+    schema = schemas.DEDUP
+    code = ("stages/__init__.py", "stages/dedup")
+
+    @property
+    def uses_model(self) -> bool:
+        return True
+
+    @property
+    def scope(self) -> str:  # idf weights are computed over every scene description
+        return "all" if self.config.idf else "prefix"
+
+    def setup(self) -> None:
+        # oneDNN caches a primitive per batch shape (up to 1024), and with a shape per token length that
+        # grew an encoding process past 1.5 GB; uncached it stays near 0.8 GB for ~5% more time. Read when
+        # the process first runs a oneDNN primitive: set here, before this process's first encoding,
+        # unless the caller set it.
+        os.environ.setdefault("ONEDNN_PRIMITIVE_CACHE_CAPACITY", "0")
+        self.encoder = Encoder(self.config)
+
+    def preload(self) -> None:
+        super().preload()
+        import bert_score  # noqa: F401
+
+    def prepare(self, ctx: WholeContext) -> None:
+        self._decided: dict[str, dict | Reject] = {}
+        if not ctx.todo:
+            return
+        chunks = ctx.chunks[: ctx.chunks.index(ctx.todo[-1]) + 1]
+        todo = set(ctx.todo)
+        ids: list[str] = []
+        segments: list[tuple[int, list[str], int]] = []  # (chunk, ids, first position)
+        for k in chunks:
+            rows = [r["id"] for r in ctx.rows(k)]
+            segments.append((k, rows, len(ids)))
+            ids += rows
+        n, block = len(ids), self.config.block
+        sources = []
+        for s in range(0, n, block):
+            parts = []
+            for k, rows, first in segments:
+                lo, hi = max(s, first), min(s + block, first + len(rows))
+                if lo < hi:
+                    parts.append((k, tuple(rows[lo - first:hi - first])))
+            sources.append(BlockSource(segments=tuple(parts)))
+        kept = np.zeros(n, bool)
+        decide = []
+        for k, rows, first in segments:
+            if k in todo:
+                decide += range(first, first + len(rows))
+            else:
+                own = set(ctx.read_own(k, ["id"]).column("id").to_pylist())
+                kept[first:first + len(rows)] = [i in own for i in rows]
+        idf = None
+        if self.config.idf:
+            sents = [d for t in ctx.read_all(["description"]) for d in t.column("description").to_pylist()]
+            idf = Encoder(self.config).idf_of(sents)
+        work = ctx.out_dir / "_work"
+        from pipeline.store import ChunkStore
+
+        up = ChunkStore(ctx.data_dir / self.upstream)
+        base = fingerprint({**self.identity(), "inputs": [up.manifest(k)["fingerprint"] for k in chunks], "ids": ids})
+        stats: dict = {}
+        decisions = run_steps(sources, n, self.config, work, ctx.map, idf, base, decide, kept, stats)
+        ctx.log(f"dedup: {n} scenes, {stats['exact_pairs']} exact pairs, {stats['rescored']} scenes encoded again "
+                f"for scoring")
+        for i, d in decisions.items():
+            nearest = None if d.nearest is None else ids[d.nearest]
+            if d.kept:
+                self._decided[ids[i]] = {"nearest_id": nearest, "nearest_score": d.score}
+            else:
+                self._decided[ids[i]] = Reject(
+                    ids[i], "near_duplicate",
+                    f"BERTScore F1 {d.score:.4f} > {self.config.threshold} against kept scene {nearest}")
+        shutil.rmtree(work, ignore_errors=True)
+
+    def process(self, rows: list[dict], ctx: ChunkContext) -> list[dict | Reject]:
+        out: list[dict | Reject] = []
+        for row in rows:
+            d = self._decided[row["id"]]
+            out.append(d if isinstance(d, Reject) else {**row, **d})
+        return out
+
+
+STAGE = DedupStage

@@ -1,0 +1,88 @@
+"""Candidate retrieval by pooled cosine, and the k-means that groups the exact scoring (steps 2 and 3
+of the module docstring of :mod:`stages.dedup`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stages.dedup.encoder import _dot_t
+
+_TILE_ELEMENTS = 1 << 24  # cosines per retrieval tile (B x T float32, 64 MB)
+
+
+def _merge_top_k(vals: np.ndarray, pos: np.ndarray, sim: np.ndarray, start: int) -> None:
+    """Fold the cosines ``sim`` (B, T) of kept positions ``start..`` into the running top-k ``vals``,
+    ``pos`` (B, k; -inf / -1 where a row has fewer), in place. Tiles come in position order and an entry
+    must beat its row's k-th value strictly, so equal cosines keep the earlier scene."""
+    k = vals.shape[1]
+    r, c = np.nonzero(sim > vals.min(axis=1)[:, None])
+    if not r.size:
+        return
+    rows = np.unique(r)
+    cr = np.concatenate([np.repeat(rows, k), r])
+    cv = np.concatenate([vals[rows].ravel(), sim[r, c]])
+    cp = np.concatenate([pos[rows].ravel(), c + start])
+    order = np.lexsort((cp, -cv, cr))
+    cr, cv, cp = cr[order], cv[order], cp[order]
+    first = np.searchsorted(cr, rows)
+    rank = np.arange(len(cr)) - np.repeat(first, np.diff(np.append(first, len(cr))))
+    top = rank < k  # every touched row has more than k entries: all its k slots are refilled
+    vals[cr[top], rank[top]] = cv[top]
+    pos[cr[top], rank[top]] = cp[top]
+
+
+def retrieve(q: np.ndarray, start: int, load_block, b: int, block: int, k: int, gate: float
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """The candidates of the scenes ``start .. start + len(q)`` (pooled embeddings ``q``, block ``b``): for
+    each, the k earlier positions with the highest cosine among those >= ``gate`` (k = 0: all of them),
+    equal cosines the earlier position. ``load_block(p)`` gives block p's pooled embeddings (p <= b).
+    Returns (query positions, candidate positions), sorted by query then candidate. O(len(q) start D)."""
+    n = len(q)
+    tile = max(1, _TILE_ELEMENTS // max(1, n))
+    if k:
+        vals = np.full((n, k), -np.inf, np.float32)
+        pos = np.full((n, k), -1, np.int64)
+    found_r, found_c = [], []
+    for p in range(b + 1):
+        kept = q if p == b else load_block(p)
+        for t0 in range(0, len(kept), tile):
+            part = kept[t0:t0 + tile]
+            sim = _dot_t(q, part)
+            first = p * block + t0
+            if p == b:  # the block against itself: only earlier positions
+                sim[np.arange(n)[:, None] <= np.arange(t0, t0 + len(part))[None, :]] = -np.inf
+            sim[sim < gate] = -np.inf
+            if k:
+                _merge_top_k(vals, pos, sim, first)
+            else:
+                r, c = np.nonzero(sim > -np.inf)
+                found_r.append(r)
+                found_c.append(c + first)
+    if k:
+        r, j = np.nonzero(pos >= 0)
+        rows, cols = r, pos[r, j]
+    else:
+        rows = np.concatenate(found_r) if found_r else np.zeros(0, np.int64)
+        cols = np.concatenate(found_c) if found_c else np.zeros(0, np.int64)
+    order = np.lexsort((cols, rows))
+    return (rows[order] + start).astype(np.int64), cols[order].astype(np.int64)
+
+
+def kmeans(x: np.ndarray, k: int, iterations: int = 10) -> np.ndarray:
+    """Spherical k-means of the unit rows of ``x`` (n, D): ``k`` unit centroids (k, D) float32. Starts from
+    k rows spread evenly over ``x`` (no random draw: the same x, the same centroids); a centroid that loses
+    all its rows keeps its place. O(iterations n k D)."""
+    k = max(1, min(k, len(x)))
+    cent = x[np.linspace(0, len(x) - 1, k).round().astype(np.int64)].astype(np.float32)
+    for _ in range(iterations):
+        label = nearest_centroid(x, cent)
+        sums = np.zeros_like(cent)
+        np.add.at(sums, label, x)
+        norm = np.linalg.norm(sums, axis=1, keepdims=True)
+        cent = np.where(norm > 0, sums / np.maximum(norm, 1e-12), cent).astype(np.float32)
+    return cent
+
+
+def nearest_centroid(x: np.ndarray, centroids: np.ndarray) -> np.ndarray:
+    """The index of each row's most similar centroid (equal: the lower index)."""
+    return np.argmax(_dot_t(np.ascontiguousarray(x, np.float32), centroids), axis=1).astype(np.int64)

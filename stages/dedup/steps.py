@@ -1,0 +1,94 @@
+"""Steps 1-4 of :mod:`stages.dedup` put together: the tasks in order, then the keep-first decision."""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from pipeline.store import fingerprint
+from stages.dedup.retrieval import kmeans
+from stages.dedup.tasks import BlockSource, EncodeTask, RetrieveTask, ScoreTask
+
+if TYPE_CHECKING:
+    from stages.dedup import DedupConfig
+
+
+@dataclass(frozen=True)
+class Decision:
+    kept: bool
+    nearest: int | None  # the best-scoring kept candidate's position; None: no kept candidate
+    score: float | None  # its BERTScore F1 (rescaled when a baseline is set)
+
+
+def keep_first(positions: Sequence[int], q: np.ndarray, c: np.ndarray, f1: np.ndarray, threshold: float,
+               kept: np.ndarray) -> dict[int, Decision]:
+    """The keep-first decision for ``positions`` (increasing) from the scored pairs (q > c, f1), sorted
+    by (q, c). ``kept`` (bool, one per position) holds the decided scenes' status and is updated in place:
+    positions not in ``positions`` must already be decided. Pure; O(len(positions) + pairs)."""
+    out: dict[int, Decision] = {}
+    lo = np.searchsorted(q, positions, side="left")
+    hi = np.searchsorted(q, positions, side="right")
+    for i, a, z in zip(positions, lo.tolist(), hi.tolist()):
+        cand, score = c[a:z], f1[a:z]
+        live = kept[cand]
+        if not live.any():
+            out[i] = Decision(True, None, None)
+            kept[i] = True
+            continue
+        cand, score = cand[live], score[live]
+        b = int(np.argmax(score))  # the first maximum: the earliest of equal scores (cand is increasing)
+        best = float(score[b])
+        out[i] = Decision(not best > threshold, int(cand[b]), best)
+        kept[i] = out[i].kept
+    return out
+
+
+def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Path, run_map, idf: tuple | None,
+         base_fp: str, decide: Sequence[int], kept: np.ndarray, stats: dict | None = None) -> dict[int, Decision]:
+    """Steps 1-4 over blocks of ``config.block`` positions (``sources[b]``: block b's texts), deciding the
+    positions ``decide`` (increasing; the others up to the last of them are decided already in ``kept``)."""
+    if not len(decide):
+        return {}
+    work.mkdir(parents=True, exist_ok=True)
+    block = config.block
+    last = max(decide) // block
+    enc_fp = [fingerprint([base_fp, "encode", b, s.texts, s.segments]) for b, s in enumerate(sources[:last + 1])]
+    encoded = sum(r["encoded"] for r in run_map([EncodeTask(b, enc_fp[b], str(work), sources[b])
+                                                 for b in range(last + 1)]))
+    # clusters: k-means on the first sample_scenes pooled embeddings (blocks in order)
+    seen = min(n, (last + 1) * block)
+    m = min(seen, config.sample_scenes)
+    sample = np.concatenate([np.load(work / f"block-{b:05d}.npy") for b in range((m + block - 1) // block)])[:m]
+    centroids = kmeans(sample, min(max(1, round(seen / config.cluster_scenes)), max(1, m // 8)))
+    blocks = sorted({p // block for p in decide})
+    fp = fingerprint([base_fp, "retrieve", config.candidates, config.gate,
+                      hashlib.sha256(centroids.tobytes()).hexdigest()])
+    found = list(run_map([RetrieveTask(b, fingerprint([fp, enc_fp[: b + 1]]), str(work), block, config.candidates,
+                                       config.gate, centroids) for b in blocks]))
+    q = np.concatenate([r["q"] for r in found]) if found else np.zeros(0, np.int64)
+    c = np.concatenate([r["c"] for r in found]) if found else np.zeros(0, np.int64)
+    cluster = np.full(n, -1, np.int64)
+    for r in found:
+        cluster[r["b"] * block: r["b"] * block + len(r["cluster"])] = r["cluster"]
+    # step 3, by cluster of the query: a pair's candidate from another cluster is encoded there too
+    group = cluster[q]
+    order = np.lexsort((c, q, group))
+    q, c, group = q[order], c[order], group[order]
+    bounds = np.flatnonzero(np.diff(np.concatenate([[-1], group, [-2]]))) if len(q) else np.zeros(1, np.int64)
+    tasks = [ScoreTask(int(group[a]), str(work), block, q[a:z], c[a:z], idf) for a, z in zip(bounds[:-1], bounds[1:])]
+    scored = list(run_map(tasks))
+    f1 = np.concatenate([r["f1"] for r in scored]) if scored else np.zeros(0)
+    order = np.lexsort((c, q))
+    q, c, f1 = q[order], c[order], f1[order]
+    if stats is not None:
+        stats.update(exact_pairs=int(len(q)), encoded=encoded, rescored=sum(r["encoded"] for r in scored),
+                     clusters=int(len(centroids)), score_tasks=len(tasks))
+    out = keep_first(list(decide), q, c, f1, config.threshold, kept)
+    if stats is not None:
+        stats["kept"] = int(kept[: n].sum())
+    return out
