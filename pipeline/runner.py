@@ -331,9 +331,14 @@ def _run_whole(r: _Run) -> None:
     stage.prepare(ctx)  # also when nothing is to compute: a stage may rewrite its extras (split's table)
     bar = progress_bar(_total(r, plan), stage.name, enabled=r.progress)
     bar.update(r.summary.n_in)
-    for task in plan.tasks:  # in chunk order, in this process: what prepare decided, applied per chunk
-        rows = task.rows if task.rows is not None else plan.rows(task.k)
-        _account(r, compute_chunk(stage, r.data_dir, r.out_dir, task.k, task.fingerprint, rows), bar)
+    if stage.spread_chunks and not stage._ready and not r.selection.active:
+        r.blob = pickle.dumps(stage)  # the workers get what prepare decided
+        for manifest in r.map(plan.tasks):
+            _account(r, manifest, bar)
+    else:
+        for task in plan.tasks:  # in chunk order, in this process: what prepare decided, applied per chunk
+            rows = task.rows if task.rows is not None else plan.rows(task.k)
+            _account(r, compute_chunk(stage, r.data_dir, r.out_dir, task.k, task.fingerprint, rows), bar)
     bar.close()
     _prune(r, r.out_dir, plan)
     stage.finalize(r.out_dir)

@@ -12,9 +12,9 @@ fingerprint and skip, the accounting (in = out + rejected), the rejects ledger, 
   chunks: the inputs of chunks ``<= k`` (``scope = "prefix"``: dedup's keep-first rule) or all of them
   (``scope = "all"``: split's category frequencies). The runner calls :meth:`WholeInputStage.prepare`
   once, with a :class:`WholeContext` that reads every input chunk and spreads the stage's heavy steps as
-  tasks over the executor (:meth:`WholeContext.map`), then ``process`` for each chunk to compute, in
-  chunk order, in its own process (the per-chunk step of such a stage is cheap: it applies what
-  ``prepare`` decided).
+  tasks over the executor (:meth:`WholeContext.map`), then ``process`` for each chunk to compute: in
+  chunk order in its own process (dedup: it applies what ``prepare`` decided), or with
+  ``spread_chunks`` on the executor, whose workers get the stage as ``prepare`` left it (split).
 - :class:`SinkStage` (``kind = "sink"``): writes files outside the chunk stores (shards, an
   evaluation, the report). An optional chunk pass (``upstream`` set: a chunked ``process`` into the
   stage's ledger directory, with its accounting) is followed by output tasks from
@@ -158,6 +158,9 @@ class WholeInputStage(Stage):
 
     kind: ClassVar[str] = "whole"
     scope: str = "all"  # may be a property that depends on the config
+    # whether the chunks, after prepare, go to the executor too: the workers then get this stage as
+    # prepare left it (so prepare must keep only picklable state, and not set the stage up here)
+    spread_chunks: ClassVar[bool] = False
 
     def prepare(self, ctx: WholeContext) -> None:
         """Read the inputs, run the heavy steps (``ctx.map`` spreads tasks over the executor, whose workers

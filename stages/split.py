@@ -27,9 +27,11 @@ import numpy as np
 import schemas
 from pipeline.catalog import load_catalog, load_lvis
 from pipeline.config import require
-from pipeline.chunk import ChunkContext, Reject
+from pipeline.chunk import ChunkContext, Reject, WorkerState
 from pipeline.stage import WholeContext, WholeInputStage
-from pipeline.store import write_json
+from pipeline.store import ChunkStore, write_json
+
+COUNT_CHUNKS = 16  # input chunks per counting task
 
 
 @dataclass(frozen=True)
@@ -98,14 +100,40 @@ class LvisMatcher:
         return f"'{obj['name']}': nearest LVIS name '{best.name}' at cosine {score:.3f} < {self.threshold}"
 
 
+@dataclass(frozen=True)
+class CountTask:
+    """The objects per LVIS category among the samples of some input chunks (the split's first step)."""
+
+    chunks: tuple[int, ...]
+
+    def run(self, state: WorkerState) -> dict:
+        stage = state.stage
+        stage.ensure_setup()
+        counts: Counter = Counter()
+        stores = {s: ChunkStore(state.data_dir / s) for s in (stage.upstream, "dedup", "ground")}
+        for k in self.chunks:
+            scenes = stores["dedup"].read(k, ["id", "objects"])
+            ground = stores["ground"].read(k, ["id", "objects"])
+            scene_by_id = dict(zip(scenes.column("id").to_pylist(), scenes.column("objects").to_pylist()))
+            ground_by_id = dict(zip(ground.column("id").to_pylist(), ground.column("objects").to_pylist()))
+            for sid in stores[stage.upstream].read(k, ["id"]).column("id").to_pylist():
+                for _, obj in stage._objects({"objects": scene_by_id[sid]}, {"objects": ground_by_id[sid]}):
+                    m = stage.matcher.match(obj)
+                    if m is not None:
+                        counts[m[1]] += 1
+        return {"counts": dict(counts)}
+
+
 class SplitStage(WholeInputStage):
-    """Whole-input: the sides come from the category counts over every chunk. ``prepare`` reads the ids and
-    objects of every sample once (linear in N) and keeps a count per category (memory O(categories))."""
+    """Whole-input: the sides come from the category counts over every chunk. ``prepare`` counts them as
+    tasks of ``COUNT_CHUNKS`` chunks (each reads the ids and objects of its samples: linear in N), keeping
+    a count per category (memory O(categories)); the chunks are then computed on the executor too."""
 
     name = "split"
     upstream = "filter"
     reads = ("dedup", "ground")
     scope = "all"
+    spread_chunks = True
     config_cls = SplitConfig
     schema = schemas.SPLIT
     code = ("stages/__init__.py", "stages/split.py", "prompts/catalog.yaml", "prompts/materials.yaml",
@@ -118,17 +146,10 @@ class SplitStage(WholeInputStage):
         return [(o["object_index"], scene["objects"][o["object_index"]]) for o in ground["objects"]]
 
     def prepare(self, ctx: WholeContext) -> None:
-        self.ensure_setup()
         counts: Counter = Counter()
-        for up, scenes, ground in zip(ctx.read_all(["id"]), ctx.read_all(["id", "objects"], "dedup"),
-                                      ctx.read_all(["id", "objects"], "ground")):
-            scene_by_id = dict(zip(scenes.column("id").to_pylist(), scenes.column("objects").to_pylist()))
-            ground_by_id = dict(zip(ground.column("id").to_pylist(), ground.column("objects").to_pylist()))
-            for sid in up.column("id").to_pylist():
-                for i, obj in self._objects({"objects": scene_by_id[sid]}, {"objects": ground_by_id[sid]}):
-                    m = self.matcher.match(obj)
-                    if m is not None:
-                        counts[m[1]] += 1
+        tasks = [CountTask(tuple(ctx.chunks[i:i + COUNT_CHUNKS])) for i in range(0, len(ctx.chunks), COUNT_CHUNKS)]
+        for result in ctx.map(tasks):
+            counts.update(result["counts"])
         self.counts = counts
         self.sides = assign_sides(counts, self.config.base_fraction)
 
@@ -154,7 +175,7 @@ class SplitStage(WholeInputStage):
 
     def finalize(self, out_dir: Path) -> None:
         ranked = sorted(self.counts, key=lambda c: (-self.counts[c], c))
-        by_name = self.matcher.by_name
+        by_name = {c.name: c for c in load_lvis()}
         write_json(
             {
                 "base_fraction": self.config.base_fraction,
