@@ -131,7 +131,7 @@ def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Enco
             return executor.map(stage, Path(tmp), Path(tmp), tasks, ordered=True)
 
         decided = run_steps(sources, len(texts), config, Path(tmp) / "work", run_map, idf, "keep_first_texts",
-                       range(len(texts)), np.zeros(len(texts), bool), stats)
+                            range(len(texts)), np.zeros(len(texts), bool), stats)
     return [decided[i] for i in range(len(texts))]
 
 
