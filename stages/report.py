@@ -23,7 +23,6 @@ from pipeline.config import require
 from pipeline.stage import SinkContext, SinkStage
 from pipeline.store import ChunkStore, write_json
 from stages.filter import NEGATIVE_REASONS
-import schemas
 
 CHUNKED = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split")
 REVIEW_REASONS = ("blank_image", "low_clip_score", "implausible_size", "objects_missing")  # stages/ground/review.py
