@@ -48,7 +48,7 @@ stages:
       - data/split: {persist: true, cache: false}
   shard:
     cmd: python -m pipeline run shard
-    deps: [pipeline, schemas, stages/__init__.py, stages/shard.py, schemas/README.md, data/split, data/dedup, data/render, data/ground, data/grasp, data/filter]
+    deps: [pipeline, schemas, stages/__init__.py, stages/shard.py, schemas/README.md, schemas/shard_features.json, data/split, data/dedup, data/render, data/ground, data/grasp, data/filter]
     params: [seed, shard]
     outs:
       - shards

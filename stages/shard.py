@@ -31,6 +31,7 @@ The plan itself reads the index (three small columns a sample) and is linear in 
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import re
@@ -146,16 +147,42 @@ def _row_bytes(row: dict) -> int:
                        for o in row["objects"]) + 48 * len(row["grasps"]) + 512
 
 
-def hf_metadata() -> dict[bytes, bytes]:
-    """Schema metadata that tells ``datasets`` how to decode the columns: image and depth as Image features
-    (``datasets`` decodes the 16-bit depth PNG to a PIL image of mode ``I;16`` with the millimetre values
-    intact; a null depth stays None)."""
+FEATURES_FILE = Path(schemas.__file__).parent / "shard_features.json"
+
+
+def schema_digest(schema: pa.Schema = schemas.SHARD) -> str:
+    """What the cached features were made from: the shard schema's fields, types and nullability."""
+    return hashlib.sha256(schema.remove_metadata().to_string(show_field_metadata=False).encode()).hexdigest()[:16]
+
+
+def datasets_features() -> dict:
+    """The ``datasets`` features of :data:`schemas.SHARD`, as ``datasets`` itself derives them, with image
+    and depth as Image features (``datasets`` decodes the 16-bit depth PNG to a PIL image of mode ``I;16``
+    with the millimetre values intact; a null depth stays None). Imports ``datasets`` (half a second)."""
     import datasets
 
     features = datasets.Features.from_arrow_schema(schemas.SHARD)
     features["image"] = datasets.Image()
     features["depth"] = datasets.Image()
-    return {b"huggingface": json.dumps({"info": {"features": features.to_dict()}}, sort_keys=True).encode(),
+    return features.to_dict()
+
+
+def write_features_file(path: Path = FEATURES_FILE) -> None:
+    """Refresh ``schemas/shard_features.json`` (``python -m stages.shard --features``) after a change
+    of :data:`schemas.SHARD`; ``tests/test_shard.py`` checks it against :func:`datasets_features`."""
+    write_json({"schema": schema_digest(), "features": datasets_features()}, path)
+
+
+def hf_metadata() -> dict[bytes, bytes]:
+    """Schema metadata that tells ``datasets`` how to decode the columns (:func:`datasets_features`).
+    Read from the committed ``schemas/shard_features.json`` when it was made from the current schema,
+    so the shard stage's plan does not import ``datasets``; derived again otherwise (the same bytes)."""
+    try:
+        cached = json.loads(FEATURES_FILE.read_text())
+    except (FileNotFoundError, json.JSONDecodeError):
+        cached = {}
+    features = cached["features"] if cached.get("schema") == schema_digest() else datasets_features()
+    return {b"huggingface": json.dumps({"info": {"features": features}}, sort_keys=True).encode(),
             schemas.VERSION_KEY: str(schemas.SCHEMA_VERSION).encode()}
 
 
@@ -193,7 +220,7 @@ def layout(index: list[tuple[int, list[dict]]], config: ShardConfig) -> dict[str
 def write_shard(rows: list[dict], path: Path, config: ShardConfig, media: pa.Table | None = None,
                 metadata: dict[bytes, bytes] | None = None) -> None:
     """One shard file of ``rows`` (schemas.SHARD with the ``datasets`` feature metadata, ``metadata`` if
-    given: :func:`hf_metadata` imports ``datasets``), atomically; media columns uncompressed,
+    given), atomically; media columns uncompressed,
     ``config.row_group_rows`` rows a row group. ``media``: the rows' image and depth columns as Arrow (the
     rows then hold None there), so the encoded images are never Python objects."""
     schema = schemas.SHARD.with_metadata(metadata or hf_metadata())
@@ -250,7 +277,7 @@ class ShardStage(SinkStage):
     config_cls = ShardConfig
     schema = INDEX
     spread_outputs = True
-    code = ("stages/__init__.py", "stages/shard.py", "schemas/README.md")
+    code = ("stages/__init__.py", "stages/shard.py", "schemas/README.md", "schemas/shard_features.json")
 
     def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
         return debug_dir / "shards" if debug_dir is not None else Path(self.config.out_dir)
@@ -463,3 +490,12 @@ def write_card(path: Path, counts: dict[str, int], files: list[str], config: Sha
 
 
 STAGE = ShardStage
+
+
+if __name__ == "__main__":
+    import sys
+
+    if sys.argv[1:] != ["--features"]:
+        sys.exit("usage: python -m stages.shard --features   (refresh schemas/shard_features.json)")
+    write_features_file()
+    print(f"wrote {FEATURES_FILE}")

@@ -1,3 +1,9 @@
+import json
+
+import pyarrow as pa
+
+import schemas
+
 from stages.shard import ShardConfig, build_sample
 
 
@@ -88,3 +94,30 @@ def test_a_rerun_after_a_kill_rewrites_only_the_unfinished_files(tmp_path):
     assert again | {"README.md": (tmp_path / "shards" / "README.md").read_bytes()} == full
     record = json.loads((tmp_path / "data" / "shard" / "outputs.json").read_text())
     assert set(record["files"]) == {f"data/{n}" for n in again} | {"README.md"}
+
+
+def test_the_committed_features_are_what_datasets_derives_from_the_schema():
+    """schemas/shard_features.json spares the plan the import of datasets: it must say what datasets says
+    (python -m stages.shard --features refreshes it after a schema change)."""
+    import datasets
+
+    from stages import shard as shard_mod
+
+    cached = json.loads(shard_mod.FEATURES_FILE.read_text())
+    assert cached["schema"] == shard_mod.schema_digest(), "stale: run python -m stages.shard --features"
+    expected = datasets.Features.from_arrow_schema(schemas.SHARD)
+    expected["image"], expected["depth"] = datasets.Image(), datasets.Image()
+    assert cached["features"] == expected.to_dict()
+    assert datasets.Features.from_dict(cached["features"])["depth"] == datasets.Image()
+
+
+def test_features_made_from_another_schema_are_derived_again(tmp_path, monkeypatch):
+    from stages import shard as shard_mod
+
+    good = shard_mod.hf_metadata()
+    stale = tmp_path / "features.json"
+    stale.write_text(json.dumps({"schema": "0" * 16, "features": {"id": {"_type": "Value", "dtype": "int8"}}}))
+    monkeypatch.setattr(shard_mod, "FEATURES_FILE", stale)
+    assert shard_mod.hf_metadata() == good
+    other = pa.schema([("id", pa.int8())])
+    assert shard_mod.schema_digest(other) != shard_mod.schema_digest()
