@@ -43,22 +43,34 @@ class EvaluateConfig:
                 "teacher_per_part", "needs one or more values in [1, 1000]")
 
 
-def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config, baselines: bool = True,
-                   limit: int | None = None, splits=("base", "new"), progress: bool = True,
-                   teacher_per_part=(16, 6), max_images: int | None = None) -> dict:
-    """Load the methods and score them on the shards (what the stage and ``eval-grasps`` both run):
-    the first ``max_images`` images of each split (None: all), then the first ``limit`` of those."""
-    from itertools import chain, islice
+PROTOCOL = ("target given: one grasp per (image, object), success iff IoU > 0.25 and angle difference < 30 deg "
+            "with a teacher grasp (cleaned T~-positive antipodal grasps on the true masks, teacher_per_part "
+            "candidates per part); base/new by the object's LVIS category")
 
-    from pipeline.runner import progress_bar
-    from pipeline.shards import shard_rows
+
+def _weights(weights) -> list[Path]:
     from stages.grasp import weights_path
-    from stages.grasp.evaluation import evaluate, load_methods
 
     paths = [weights_path(w) for w in weights]
     missing = [str(p) for p in paths if not p.exists()]
     if missing:
         raise FileNotFoundError(f"evaluate: weights not found: {', '.join(missing)}")
+    return paths
+
+
+def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config, baselines: bool = True,
+                   limit: int | None = None, splits=("base", "new"), progress: bool = True,
+                   teacher_per_part=(16, 6), max_images: int | None = None) -> dict:
+    """Load the methods and score them on the shards in this process (``eval-grasps``; the stage spreads
+    the same rows over its workers): the first ``max_images`` images of each split (None: all), then the
+    first ``limit`` of those."""
+    from itertools import chain, islice
+
+    from pipeline.runner import progress_bar
+    from pipeline.shards import shard_rows
+    from stages.grasp.evaluation import evaluate, load_methods
+
+    paths = _weights(weights)
     methods = load_methods(paths, grasp_config.antipodal, seed, baselines)
     rows = chain.from_iterable(islice(shard_rows(Path(shards), [s]), max_images) for s in splits)
     if limit is not None:
@@ -67,39 +79,69 @@ def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config
     result = evaluate(rows, methods, seed, grasp_config.antipodal, filter_config, teacher_per_part,
                       progress=bar.update)
     bar.close()
-    result["weights"] = {p.stem: str(w) for p, w in zip(paths, weights)}
-    result["protocol"] = ("target given: one grasp per (image, object), success iff IoU > 0.25 and angle "
-                          "difference < 30 deg with a teacher grasp (cleaned T~-positive antipodal grasps on "
-                          "the true masks, teacher_per_part candidates per part); base/new by the object's "
-                          "LVIS category")
-    return result
+    return {**result, "weights": {p.stem: str(w) for p, w in zip(paths, weights)}, "protocol": PROTOCOL}
+
+
+def row_slices(shards: Path, max_images: int | None, limit: int | None = None,
+               splits=("base", "new")) -> list[tuple[str, int, int]]:
+    """The rows :func:`run_evaluation` scores, as (shard file, row group, rows of it taken from its start),
+    in shard order: the first ``max_images`` of each split, then the first ``limit`` of those. Read from
+    the files' footers (each file's schema version checked)."""
+    import pyarrow.parquet as pq
+
+    from pipeline.shards import shard_files
+
+    out, left = [], limit
+    for split in splits:
+        cap = max_images
+        for f in shard_files(Path(shards), [split]):
+            meta = pq.ParquetFile(f).metadata
+            for g in range(meta.num_row_groups):
+                take = min(x for x in (meta.row_group(g).num_rows, cap, left) if x is not None)
+                if take <= 0:
+                    break
+                out.append((str(f), g, take))
+                cap = None if cap is None else cap - take
+                left = None if left is None else left - take
+    return out
 
 
 @dataclass(frozen=True)
 class EvaluateTask:
-    """The whole evaluation, as one task: scores the methods and writes ``out / RESULT``."""
+    """Tally the methods on the first ``rows`` rows of row group ``group`` of shard file ``path``."""
 
-    out: str
-    limit: int | None
-    progress: bool
+    path: str
+    group: int
+    rows: int
 
     def run(self, state: WorkerState) -> dict:
+        import pyarrow.parquet as pq
+
+        from stages.grasp.evaluation import tally
+
         stage = state.stage
-        c = stage.config
-        result = run_evaluation(Path(c.shards), c.weights, stage.run.seed, stage.sections["grasp"],
-                                stage.sections["filter"], c.baselines, limit=self.limit, progress=self.progress,
-                                teacher_per_part=c.teacher_per_part, max_images=c.max_images)
-        write_json({"config": asdict(c), **result}, Path(self.out) / RESULT)
-        return {"files": [RESULT], "rows": result["objects"]["rows"]}
+        stage.ensure_setup()
+        rows = pq.ParquetFile(self.path).read_row_group(self.group).slice(0, self.rows).to_pylist()
+        tallies = tally(rows, stage.methods, stage.run.seed, stage.sections["grasp"].antipodal,
+                        stage.sections["filter"], stage.config.teacher_per_part)
+        return {"slice": (self.path, self.group), "tallies": tallies}
 
 
 class EvaluateStage(SinkStage):
+    """Spread over the executor one task per shard row group (64 rows by default) of the scored rows;
+    each worker loads the methods once (:meth:`setup`); the integer tallies merge in the stage's process."""
+
     name = "evaluate"
     globals_read = ("seed",)
     sections_read = ("grasp", "filter")
     sources = ("shard",)
     config_cls = EvaluateConfig
+    spread_outputs = True
     code = ("stages/__init__.py", "stages/evaluate.py", "stages/grasp", "stages/filter", "stages/render")
+
+    @property
+    def uses_model(self) -> bool:
+        return True  # the nets: torch imported before the pool forks, actors on Ray
 
     def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
         return (debug_dir if debug_dir is not None else Path(data_dir)) / self.name
@@ -109,15 +151,33 @@ class EvaluateStage(SinkStage):
 
         return {w: file_digest(weights_path(w)) if weights_path(w).exists() else None for w in self.config.weights}
 
+    def setup(self) -> None:
+        from stages.grasp.evaluation import load_methods
+
+        self.methods = load_methods(_weights(self.config.weights), self.sections["grasp"].antipodal, self.run.seed,
+                                    self.config.baselines)
+
     def plan(self, ctx: SinkContext) -> list[EvaluateTask]:
         from pipeline.runner import sink_record
 
         if sink_record(ctx.data_dir, "shard") is None:
             raise MissingInputError(f"evaluate: no shards recorded in {ctx.data_dir / 'shard'} — run the 'shard' stage first")
-        return [EvaluateTask(str(ctx.out), ctx.selection.limit, ctx.progress)]
+        _weights(self.config.weights)  # missing weights: refused before any task
+        return [EvaluateTask(*s) for s in row_slices(Path(self.config.shards), self.config.max_images, ctx.selection.limit)]
 
     def finish(self, ctx: SinkContext, records: list[dict]) -> dict:
-        rows = records[0]["rows"]
+        from stages.grasp.evaluation import Tallies, densities_of, summarize
+
+        c = self.config
+        paths = _weights(c.weights)
+        names = [p.stem for p in paths] + (["min_area_rect", "antipodal"] if c.baselines else [])  # load_methods'
+        merged = Tallies.empty(densities_of(self.sections["grasp"].antipodal, c.teacher_per_part), names)
+        for r in records:
+            merged.merge(r["tallies"])
+        result = {**summarize(merged), "weights": {p.stem: str(w) for p, w in zip(paths, c.weights)},
+                  "protocol": PROTOCOL}
+        write_json({"config": asdict(c), **result}, Path(ctx.out) / RESULT)
+        rows = result["objects"]["rows"]
         return {"files": [RESULT], "n_in": rows, "n_out": rows}
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -183,3 +184,58 @@ def test_max_images_takes_the_first_images_of_each_split(tiny):
     assert rc == 0
     assert json.loads(out_json.read_text())["objects"]["rows"] == 4  # 2 base + 2 new, of the 12 rows
     assert main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", "--max-images", "0"]) == 2
+
+
+def test_tallies_of_a_partition_of_the_rows_merge_to_those_of_all(tiny):
+    from pipeline.export import shard_rows
+    from stages.filter import FilterConfig
+    from stages.grasp.antipodal import AntipodalParams
+    from stages.grasp.evaluation import evaluate, load_methods, summarize, tally
+
+    rows = list(shard_rows(tiny / "shards"))
+    methods = load_methods([], AntipodalParams(), 3)  # the two baselines: right on some objects, not all
+    args = (methods, 3, AntipodalParams(), FilterConfig(), (16, 6))
+    whole = summarize(tally(rows, *args))
+    parts = tally(rows[:5], *args).merge(tally(rows[5:6], *args)).merge(tally(rows[6:], *args))
+    assert summarize(parts) == whole == evaluate(rows, *args)
+    rates = [whole["methods"][m][s] for m in methods for s in ("base", "new") if whole["methods"][m][s] is not None]
+    assert rates and 0.0 < max(rates)  # something was scored right, so a merge that lost hits would show
+    assert whole["objects"]["rows"] == len(rows) == 12
+
+
+def test_the_evaluate_stage_spread_over_row_groups_scores_what_eval_grasps_scores(tiny, tmp_path):
+    """Shards of 2-row row groups: one task each; 1 and 2 workers write the same result, which is
+    run_evaluation's on the first max_images rows of each split."""
+    import pyarrow.parquet as pq
+
+    from pipeline.shards import DATA_DIR, shard_files
+    from stages.evaluate import RESULT, row_slices, run_evaluation
+    from stages.filter import FilterConfig
+    from stages.grasp import GraspConfig
+
+    regrouped = tmp_path / "shards"
+    (regrouped / DATA_DIR).mkdir(parents=True)
+    per_split = {}
+    for f in shard_files(tiny / "shards"):
+        t = pq.read_table(f)
+        pq.write_table(t, regrouped / DATA_DIR / f.name, row_group_size=2)
+        per_split[f.name.split("-")[0]] = per_split.get(f.name.split("-")[0], 0) + t.num_rows
+    slices = row_slices(regrouped, max_images=5)
+    assert [n for *_, n in slices] == [n for s in ("base", "new") if s in per_split
+                                       for n in [2] * (min(5, per_split[s]) // 2) + [min(5, per_split[s]) % 2] if n]
+    params = tmp_path / "params.yaml"
+    params.write_text((tiny / "params.yaml").read_text().replace(
+        f"evaluate:\n  shards: {tiny / 'shards'}\n", f"evaluate:\n  shards: {regrouped}\n  max_images: 5\n"))
+    results = []
+    for workers in (1, 2):
+        shutil.rmtree(tiny / "data" / "evaluate", ignore_errors=True)  # else the second run is up to date
+        assert main(["--params", str(params), "run", "evaluate", "--data", str(tiny / "data"), "--no-progress",
+                     "--workers", str(workers)]) == 0
+        results.append((tiny / "data" / "evaluate" / RESULT).read_bytes())
+    shutil.rmtree(tiny / "data" / "evaluate")
+    assert results[0] == results[1]
+    stored = json.loads(results[0])
+    direct = run_evaluation(regrouped, [], 3, GraspConfig(backend="antipodal"), FilterConfig(), max_images=5,
+                            progress=False)
+    assert {k: v for k, v in stored.items() if k != "config"} == json.loads(json.dumps(direct))
+    assert stored["objects"]["rows"] == sum(min(5, n) for n in per_split.values())

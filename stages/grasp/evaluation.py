@@ -86,9 +86,53 @@ class Tally:
         self.hits += bool(ok)
         self.n += 1
 
+    def merge(self, other: Tally) -> None:
+        self.hits += other.hits
+        self.n += other.n
+
     @property
     def rate(self) -> float | None:
         return self.hits / self.n if self.n else None
+
+
+@dataclass
+class Tallies:
+    """The integer counts an evaluation is made of, per teacher density: ``counts[d]`` (rows, images,
+    objects, no_teacher, base, new) and ``methods[d][name]`` (``base``, ``new``, ``scene``: a
+    :class:`Tally`; ``categories``: {(category, side): Tally}). Tallies of disjoint row sets merge by
+    adding (:meth:`merge`), so an evaluation spread over workers gives the figures of one made in one
+    pass (:func:`summarize`)."""
+
+    densities: list[int]
+    counts: dict
+    methods: dict
+
+    @classmethod
+    def empty(cls, densities: list[int], names: Iterable[str]) -> Tallies:
+        names = list(names)
+        return cls(densities,
+                   {d: {"rows": 0, "images": 0, "objects": 0, "no_teacher": 0, "base": 0, "new": 0} for d in densities},
+                   {d: {m: {"base": Tally(), "new": Tally(), "scene": Tally(), "categories": {}} for m in names}
+                    for d in densities})
+
+    def merge(self, other: Tallies) -> Tallies:
+        if other.densities != self.densities or other.methods.keys() != self.methods.keys():
+            raise ValueError("tallies of different evaluations do not merge")
+        for d in self.densities:
+            for key, v in other.counts[d].items():
+                self.counts[d][key] += v
+            for name, t in other.methods[d].items():
+                mine = self.methods[d][name]
+                for key in ("base", "new", "scene"):
+                    mine[key].merge(t[key])
+                for cat, k in t["categories"].items():
+                    mine["categories"].setdefault(cat, Tally()).merge(k)
+        return self
+
+
+def densities_of(antipodal: AntipodalParams, teacher_per_part: Iterable[int | None] = (None,)) -> list[int]:
+    """The teacher densities in order, once each (None: ``antipodal.per_part``, the grasp stage's)."""
+    return list(dict.fromkeys(antipodal.per_part if d is None else int(d) for d in teacher_per_part))
 
 
 def _scene_pick(scene: SceneTargets, preds) -> np.ndarray | None:
@@ -99,24 +143,15 @@ def _scene_pick(scene: SceneTargets, preds) -> np.ndarray | None:
     return preds[-max(sized)[1]][0] if sized else None
 
 
-def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipodal: AntipodalParams,
-             filter_config, teacher_per_part: Iterable[int | None] = (None,),
-             progress: Callable[[int], None] | None = None) -> dict:
-    """Success rates per method against teachers of one or more densities.
-
-    ``teacher_per_part``: antipodal candidates per part for the teacher (None: ``antipodal.per_part``,
-    the grasp stage's setting); the first is the headline. Each method predicts once per object; each
-    density then scores those predictions against its own teacher. Returns
-    ``{"teacher_per_part", "objects": counts, "methods": {name: {base, new, H, scene, ..., by_category}},
-    "by_teacher": {per_part: {"objects", "methods"}}}``; ``by_category`` gives each LVIS category's
-    success and object count, so the categories a method fails on can be read off.
-    """
-    densities = [antipodal.per_part if d is None else int(d) for d in teacher_per_part]
-    densities = list(dict.fromkeys(densities))
+def tally(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipodal: AntipodalParams,
+          filter_config, teacher_per_part: Iterable[int | None] = (None,),
+          progress: Callable[[int], None] | None = None) -> Tallies:
+    """Score every method on ``rows`` against teachers of each density (:func:`evaluate`'s counts).
+    Each row is scored on its own (its teacher and the baselines draw from ``rng_for(seed, id, ...)``),
+    so the tallies of any partition of the rows merge to those of all of them."""
+    densities = densities_of(antipodal, teacher_per_part)
     teachers = {d: dataclasses.replace(antipodal, per_part=d) for d in densities}
-    tallies = {d: {m: {"base": Tally(), "new": Tally(), "scene": Tally(), "categories": {}} for m in methods}
-               for d in densities}
-    counts = {d: {"rows": 0, "images": 0, "objects": 0, "no_teacher": 0, "base": 0, "new": 0} for d in densities}
+    out = Tallies.empty(densities, methods)
     for row in rows:
         scenes = {d: scene_targets(row, seed, teachers[d], filter_config, with_image=(k == 0))
                   for k, d in enumerate(densities)}
@@ -125,7 +160,7 @@ def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipo
         scene.objects = [scene.objects[k] for k in keep]
         preds = {name: method(scene) for name, method in methods.items()} if scene.objects else {}
         for d in densities:
-            c = counts[d]
+            c = out.counts[d]
             c["rows"] += 1
             objs = [scenes[d].objects[k] for k in keep]
             has = [len(o.teacher) > 0 for o in objs]
@@ -138,7 +173,7 @@ def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipo
                 c[o.category_split] += h
             every = np.concatenate([o.teacher for o in objs if len(o.teacher)])
             for name, p in preds.items():
-                t = tallies[d][name]
+                t = out.methods[d][name]
                 for o, h, (g, _) in zip(objs, has, p):
                     if h:
                         ok = g is not None and grasp_success(g, o.teacher)
@@ -148,10 +183,15 @@ def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipo
                 t["scene"].add(pick is not None and grasp_success(pick, every))
         if progress:
             progress(1)
+    return out
+
+
+def summarize(tallies: Tallies) -> dict:
+    """The success rates of :func:`evaluate` from its counts (merged or not)."""
     by_teacher = {}
-    for d in densities:
+    for d in tallies.densities:
         report = {}
-        for name, t in tallies[d].items():
+        for name, t in tallies.methods[d].items():
             base, new = t["base"].rate, t["new"].rate
             report[name] = {"base": base, "new": new,
                             "H": harmonic_mean(base, new) if base is not None and new is not None else None,
@@ -159,10 +199,26 @@ def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipo
                             "images": t["scene"].n,
                             "by_category": {c: {"split": side, "success": k.rate, "objects": k.n}
                                             for (c, side), k in sorted(t["categories"].items())}}
-        by_teacher[str(d)] = {"objects": counts[d], "methods": report}
-    head = by_teacher[str(densities[0])]
-    return {"teacher_per_part": densities[0], "objects": head["objects"], "methods": head["methods"],
+        by_teacher[str(d)] = {"objects": dict(tallies.counts[d]), "methods": report}
+    head = by_teacher[str(tallies.densities[0])]
+    return {"teacher_per_part": tallies.densities[0], "objects": head["objects"], "methods": head["methods"],
             "by_teacher": by_teacher}
+
+
+def evaluate(rows: Iterable[dict], methods: dict[str, Method], seed: int, antipodal: AntipodalParams,
+             filter_config, teacher_per_part: Iterable[int | None] = (None,),
+             progress: Callable[[int], None] | None = None) -> dict:
+    """Success rates per method against teachers of one or more densities.
+
+    ``teacher_per_part``: antipodal candidates per part for the teacher (None: ``antipodal.per_part``,
+    the grasp stage's setting); the first is the headline. Each method predicts once per object; each
+    density then scores those predictions against its own teacher. Returns
+    ``{"teacher_per_part", "objects": counts, "methods": {name: {base, new, H, scene, ..., by_category}},
+    "by_teacher": {per_part: {"objects", "methods"}}}``; ``by_category`` gives each LVIS category's
+    success and object count, so the categories a method fails on can be read off. The same as
+    ``summarize(tally(...))``; the evaluate stage tallies slices of the rows on workers and merges them.
+    """
+    return summarize(tally(rows, methods, seed, antipodal, filter_config, teacher_per_part, progress))
 
 
 def format_table(result: dict) -> str:
