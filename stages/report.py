@@ -12,7 +12,7 @@ import collections
 import json
 import re
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +27,7 @@ from stages.filter import NEGATIVE_REASONS
 CHUNKED = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split")
 REVIEW_REASONS = ("blank_image", "low_clip_score", "implausible_size", "objects_missing")  # stages/ground/review.py
 LANGUAGE_TOP = 25  # object and part names kept in metrics.json, most frequent first
+CHUNKS_PER_TASK = 16  # chunks whose figures one report task reads
 
 
 @dataclass(frozen=True)
@@ -71,48 +72,73 @@ def words(text: str) -> int:
     return len(WORD.findall(text))
 
 
+@dataclass
+class LanguageCounts:
+    """What :func:`language_stats` is made of, for a run of scene records: per-scene and per-object
+    values in order, name counters and the vocabulary. Counts of consecutive chunks merge by
+    concatenation (:meth:`merge`, in chunk order), so the report's tasks give the figures of one pass."""
+
+    lengths: list = field(default_factory=list)
+    n_objects: list = field(default_factory=list)
+    n_parts: list = field(default_factory=list)
+    ins_words: list = field(default_factory=list)
+    objects: collections.Counter = field(default_factory=collections.Counter)
+    parts: collections.Counter = field(default_factory=collections.Counter)
+    levels: collections.Counter = field(default_factory=collections.Counter)
+    vocabulary: set = field(default_factory=set)
+
+    def add(self, scene: dict) -> None:
+        self.lengths.append(words(scene["description"]))
+        self.vocabulary.update(w.lower() for w in WORD.findall(scene["description"]))
+        self.n_objects.append(len(scene["objects"]))
+        for o in scene["objects"]:
+            self.objects[o["name"]] += 1
+            self.parts.update(o["parts"])
+            self.n_parts.append(len(o["parts"]))
+        for ins in scene["instructions"]:
+            self.levels[ins["level"]] += 1
+            self.ins_words.append(words(ins["text"]))
+
+    def merge(self, other: LanguageCounts) -> LanguageCounts:
+        for name in ("lengths", "n_objects", "n_parts", "ins_words"):
+            getattr(self, name).extend(getattr(other, name))
+        for name in ("objects", "parts", "levels"):
+            getattr(self, name).update(getattr(other, name))
+        self.vocabulary |= other.vocabulary
+        return self
+
+    def stats(self) -> dict:
+        """The ``language`` section of metrics.json (:func:`language_stats`)."""
+        if not self.lengths:
+            return {"scenes": 0}
+        lengths_a = np.asarray(self.lengths, dtype=np.float64)
+        hist = np.histogram(np.minimum(lengths_a, LENGTH_BINS[-1]), bins=[*LENGTH_BINS, np.inf])[0]
+        labels = [f"{a}-{b - 1}" for a, b in zip(LENGTH_BINS, LENGTH_BINS[1:])] + [f">={LENGTH_BINS[-1]}"]
+        objects, parts, levels = self.objects, self.parts, self.levels
+        return {
+            "scenes": len(self.lengths),
+            "description_words": {"min": int(lengths_a.min()), "max": int(lengths_a.max()), **_quantiles(lengths_a),
+                                  "histogram": dict(zip(labels, (int(h) for h in hist)))},
+            "vocabulary_words": len(self.vocabulary),
+            "objects_per_scene": _quantiles(np.asarray(self.n_objects, dtype=np.float64)),
+            "parts_per_object": _quantiles(np.asarray(self.n_parts, dtype=np.float64)),
+            "object_names": {"distinct": len(objects), "mentions": sum(objects.values()),
+                             "top": dict(sorted(objects.items(), key=lambda kv: (-kv[1], kv[0]))[:LANGUAGE_TOP])},
+            "part_names": {"distinct": len(parts), "mentions": sum(parts.values()),
+                           "top": dict(sorted(parts.items(), key=lambda kv: (-kv[1], kv[0]))[:LANGUAGE_TOP])},
+            "instructions": {"object_level": levels.get("object", 0), "part_level": levels.get("part", 0),
+                             "words": _quantiles(np.asarray(self.ins_words, dtype=np.float64))},
+        }
+
+
 def language_stats(scenes) -> dict:
     """Description lengths and object/part vocabulary of scene records (``description``, ``objects``,
     ``instructions``): the paper's Fig. 2b (words per description, 10-word bins) and Fig. 2c (objects and
     parts named, most frequent first)."""
-    lengths, n_objects, n_parts, ins_words = [], [], [], []
-    objects, parts, levels = collections.Counter(), collections.Counter(), collections.Counter()
-    vocabulary: set[str] = set()
+    counts = LanguageCounts()
     for scene in scenes:
-        lengths.append(words(scene["description"]))
-        vocabulary.update(w.lower() for w in WORD.findall(scene["description"]))
-        n_objects.append(len(scene["objects"]))
-        for o in scene["objects"]:
-            objects[o["name"]] += 1
-            parts.update(o["parts"])
-            n_parts.append(len(o["parts"]))
-        for ins in scene["instructions"]:
-            levels[ins["level"]] += 1
-            ins_words.append(words(ins["text"]))
-    if not lengths:
-        return {"scenes": 0}
-    lengths_a = np.asarray(lengths, dtype=np.float64)
-    hist = np.histogram(np.minimum(lengths_a, LENGTH_BINS[-1]), bins=[*LENGTH_BINS, np.inf])[0]
-    labels = [f"{a}-{b - 1}" for a, b in zip(LENGTH_BINS, LENGTH_BINS[1:])] + [f">={LENGTH_BINS[-1]}"]
-    return {
-        "scenes": len(lengths),
-        "description_words": {"min": int(lengths_a.min()), "max": int(lengths_a.max()), **_quantiles(lengths_a),
-                              "histogram": dict(zip(labels, (int(h) for h in hist)))},
-        "vocabulary_words": len(vocabulary),
-        "objects_per_scene": _quantiles(np.asarray(n_objects, dtype=np.float64)),
-        "parts_per_object": _quantiles(np.asarray(n_parts, dtype=np.float64)),
-        "object_names": {"distinct": len(objects), "mentions": sum(objects.values()),
-                         "top": dict(sorted(objects.items(), key=lambda kv: (-kv[1], kv[0]))[:LANGUAGE_TOP])},
-        "part_names": {"distinct": len(parts), "mentions": sum(parts.values()),
-                       "top": dict(sorted(parts.items(), key=lambda kv: (-kv[1], kv[0]))[:LANGUAGE_TOP])},
-        "instructions": {"object_level": levels.get("object", 0), "part_level": levels.get("part", 0),
-                         "words": _quantiles(np.asarray(ins_words, dtype=np.float64))},
-    }
-
-
-def _kept_scenes(dstore: ChunkStore):
-    for k in dstore.chunks():
-        yield from dstore.read(k, ["description", "objects", "instructions"]).to_pylist()
+        counts.add(scene)
+    return counts.stats()
 
 
 @dataclass(frozen=True)
@@ -139,32 +165,85 @@ class Grasps:
                 np.bincount(inv, weights=self.positive.astype(np.float64)))
 
 
+    @classmethod
+    def concat(cls, parts: list[Grasps]) -> Grasps:
+        """The grasps of consecutive chunks (in chunk order): each part's sample rows count from 0, and
+        come after those of the parts before it."""
+        offset, keys = 0, []
+        for g in parts:
+            keys.append(g.keys + np.array([offset, 0, 0], np.int64))
+            offset += len(g.positive_per_sample)
+        return cls(
+            torque=np.concatenate([g.torque for g in parts]).astype(np.float64) if parts else np.zeros(0),
+            positive=np.concatenate([g.positive for g in parts]) if parts else np.zeros(0, bool),
+            reason=np.concatenate([g.reason for g in parts]) if parts else np.zeros(0, object),
+            keys=np.concatenate(keys) if keys else np.zeros((0, 3), np.int64),
+            positive_per_sample=np.concatenate([g.positive_per_sample for g in parts]) if parts else np.zeros(0),
+        )
+
+
+def chunk_grasps(t) -> Grasps:
+    """The grasps of one filter chunk (a table with ``grasps`` and ``n_positive``), rows counted from 0."""
+    col = t.column("grasps").combine_chunks()
+    flat = pc.list_flatten(col)
+    torque = flat.field("torque").to_numpy(zero_copy_only=False)
+    if "negative_reason" in [f.name for f in flat.type]:
+        reason = np.array(flat.field("negative_reason").to_pylist(), dtype=object)
+    else:  # output of a filter before cleaning: T~ alone decided
+        reason = np.where(torque > 0, None, "torque").astype(object)
+    parent = pc.list_parent_indices(col).to_numpy(zero_copy_only=False).astype(np.int64)
+    keys = np.column_stack([parent, flat.field("object_index").to_numpy(zero_copy_only=False),
+                            flat.field("part_index").to_numpy(zero_copy_only=False)]).astype(np.int64)
+    return Grasps(torque=torque.astype(np.float64),
+                  positive=flat.field("positive").to_numpy(zero_copy_only=False).astype(bool),
+                  reason=reason, keys=keys.reshape(-1, 3), positive_per_sample=t.column("n_positive").to_numpy())
+
+
 def load_grasps(fstore: ChunkStore) -> Grasps:
     """The filter stage's grasps (:class:`Grasps`), chunk by chunk in chunk order."""
-    torque, positive, reason, per_sample_pos, keys = [], [], [], [], []
-    n_rows = 0
-    for k in fstore.chunks():
-        t = fstore.read(k, ["grasps", "n_positive"])
-        col = t.column("grasps").combine_chunks()
-        flat = pc.list_flatten(col)
-        torque.append(flat.field("torque").to_numpy(zero_copy_only=False))
-        positive.append(flat.field("positive").to_numpy(zero_copy_only=False).astype(bool))
-        if "negative_reason" in [f.name for f in flat.type]:
-            reason.append(np.array(flat.field("negative_reason").to_pylist(), dtype=object))
-        else:  # output of a filter before cleaning: T~ alone decided
-            reason.append(np.where(torque[-1] > 0, None, "torque").astype(object))
-        parent = pc.list_parent_indices(col).to_numpy(zero_copy_only=False).astype(np.int64) + n_rows
-        keys.append(np.column_stack([parent, flat.field("object_index").to_numpy(zero_copy_only=False),
-                                     flat.field("part_index").to_numpy(zero_copy_only=False)]).astype(np.int64))
-        per_sample_pos.append(t.column("n_positive").to_numpy())
-        n_rows += t.num_rows
-    return Grasps(
-        torque=np.concatenate(torque).astype(np.float64) if torque else np.zeros(0),
-        positive=np.concatenate(positive) if positive else np.zeros(0, bool),
-        reason=np.concatenate(reason) if reason else np.zeros(0, object),
-        keys=np.concatenate(keys) if keys else np.zeros((0, 3), np.int64),
-        positive_per_sample=np.concatenate(per_sample_pos) if per_sample_pos else np.zeros(0),
-    )
+    return Grasps.concat([chunk_grasps(fstore.read(k, ["grasps", "n_positive"])) for k in fstore.chunks()])
+
+
+@dataclass
+class ChunkFigures:
+    """What the report reads of chunk ``k`` (:func:`chunk_figures`): every stage's manifest and the ids it
+    rejected whole, the kept scenes' language counts and nearest F1, and the filter's grasps."""
+
+    k: int
+    manifests: dict
+    rejected: dict
+    language: LanguageCounts
+    nearest: np.ndarray
+    grasps: Grasps | None
+
+
+def chunk_figures(data_dir: Path, k: int) -> ChunkFigures:
+    data_dir = Path(data_dir)
+    manifests, rejected = {}, {}
+    for name in CHUNKED + ("shard",):
+        store = ChunkStore(data_dir / name)
+        manifest = store.manifest(k)
+        if manifest is None:
+            continue
+        manifests[name] = manifest
+        rej = store.read_rejects(k)
+        rejected[name] = pc.filter(rej.column("id"), pc.is_null(rej.column("item"))).to_pylist()
+    language, nearest = LanguageCounts(), np.zeros(0)
+    dstore = ChunkStore(data_dir / "dedup")
+    if dstore.manifest(k) is not None:
+        d = dstore.read(k, ["description", "objects", "instructions", "nearest_score"])
+        for scene in d.select(["description", "objects", "instructions"]).to_pylist():
+            language.add(scene)
+        col = d.column("nearest_score").to_numpy(zero_copy_only=False).astype(np.float64)
+        nearest = col[~np.isnan(col)]
+    fstore = ChunkStore(data_dir / "filter")
+    grasps = chunk_grasps(fstore.read(k, ["grasps", "n_positive"])) if fstore.manifest(k) is not None else None
+    return ChunkFigures(k, manifests, rejected, language, nearest, grasps)
+
+
+def report_chunks(data_dir: Path) -> list[int]:
+    """Every chunk index any stage of the run has written."""
+    return sorted({k for name in CHUNKED + ("shard",) for k in ChunkStore(Path(data_dir) / name).chunks()})
 
 
 def _grasp_metrics(grasps: Grasps) -> dict:
@@ -228,26 +307,28 @@ def _grasp_eval(data_dir: Path) -> dict | None:
             if k in result}
 
 
-def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
-    """metrics.json from the stages' outputs under ``data_dir``; ``grasps``: the filter output already
-    loaded (:func:`load_grasps`), else it is read here."""
+def build_metrics(data_dir: Path, figures: list[ChunkFigures] | None = None) -> tuple[dict, Grasps]:
+    """metrics.json from the stages' outputs under ``data_dir``, and the filter's grasps it was made
+    from. ``figures``: :func:`chunk_figures` of every chunk (:func:`report_chunks`) already read (the
+    stage reads them on its workers), else they are read here."""
     data_dir = Path(data_dir)
+    if figures is None:
+        figures = [chunk_figures(data_dir, k) for k in report_chunks(data_dir)]
+    figures = sorted(figures, key=lambda f: f.k)
     stages, first_reject = {}, {}
     for name in CHUNKED + ("shard",):
-        store = ChunkStore(data_dir / name)
-        chunks = store.chunks()
-        if not chunks:
-            raise FileNotFoundError(f"report: stage '{name}' has no output in {store.root}; run the pipeline first")
+        present = [f for f in figures if name in f.manifests]
+        if not present:
+            raise FileNotFoundError(f"report: stage '{name}' has no output in {data_dir / name}; run the pipeline first")
         entry = {"in": 0, "out": 0, "rejected": 0, "reasons": collections.Counter(), "item_reasons": collections.Counter()}
-        for k in chunks:
-            m = store.manifest(k)
+        for f in present:
+            m = f.manifests[name]
             entry["in"] += m["n_in"]
             entry["out"] += m["n_out"]
             entry["rejected"] += m["n_rejected"]
             entry["reasons"].update(m["reasons"])
             entry["item_reasons"].update(m["item_reasons"])
-            rej = store.read_rejects(k)
-            for sid in pc.filter(rej.column("id"), pc.is_null(rej.column("item"))).to_pylist():
+            for sid in f.rejected[name]:
                 if sid in first_reject:
                     raise ValueError(f"report: sample {sid} rejected by both {first_reject[sid]} and {name}")
                 first_reject[sid] = name
@@ -260,13 +341,12 @@ def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
         if stages[a]["out"] != stages[b]["in"]:
             raise ValueError(f"report: {a} put out {stages[a]['out']} samples but {b} took in {stages[b]['in']}")
 
-    grasp_stats = _grasp_metrics(grasps if grasps is not None else load_grasps(ChunkStore(data_dir / "filter")))
-    nearest = []
-    dstore = ChunkStore(data_dir / "dedup")
-    for k in dstore.chunks():
-        col = dstore.read(k, ["nearest_score"]).column("nearest_score").to_numpy(zero_copy_only=False)
-        nearest.append(col[~np.isnan(col.astype(np.float64))])
-    nearest = np.concatenate(nearest) if nearest else np.zeros(0)
+    grasps = Grasps.concat([f.grasps for f in figures if f.grasps is not None])
+    grasp_stats = _grasp_metrics(grasps)
+    nearest = np.concatenate([f.nearest for f in figures]) if figures else np.zeros(0)
+    language = LanguageCounts()
+    for f in figures:
+        language.merge(f.language)
     cats = json.loads((data_dir / "split" / "categories.json").read_text())["categories"]
     from pipeline.runner import sink_record
 
@@ -275,7 +355,7 @@ def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
         raise FileNotFoundError(f"report: no shards recorded in {data_dir / 'shard'}; run the shard stage first")
     scenes = stages["scenes"]["in"]
     rejected = sum(s["rejected"] for s in stages.values())
-    return {
+    metrics = {
         "stages": stages,
         "accounting": {
             "scenes": scenes,
@@ -286,7 +366,7 @@ def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
         },
         "dedup": {"kept_nearest_F1": _quantiles(nearest.astype(np.float64)),
                   "dropped": stages["dedup"]["rejected"]},
-        "language": language_stats(_kept_scenes(dstore)),
+        "language": language.stats(),
         "review": {reason: stages["ground"]["reasons"].get(reason, 0) + stages["ground"]["item_reasons"].get(reason, 0)
                    for reason in REVIEW_REASONS},  # what each automatic review rule removed (ground.review)
         "torque": grasp_stats,
@@ -300,39 +380,46 @@ def build_metrics(data_dir: Path, grasps: Grasps | None = None) -> dict:
                         "new": sum(c["objects"] for c in cats if c["side"] == "new")},
         },
     }
+    return metrics, grasps
 
 
 @dataclass(frozen=True)
 class ReportTask:
-    """The whole report, as one task: metrics, timings, plots and the preview."""
+    """Read what the report needs of chunks ``ks`` (:func:`chunk_figures`)."""
+
+    ks: tuple[int, ...]
 
     def run(self, state: WorkerState) -> dict:
-        stage = state.stage
-        grasps = load_grasps(ChunkStore(state.data_dir / "filter"))
-        metrics = build_metrics(state.data_dir, grasps)
-        write_json(metrics, Path(stage.config.metrics))
-        logs = {p.stem: json.loads(p.read_text()) for p in sorted((state.data_dir / "_logs").glob("*.json"))}
-        write_json(logs, Path(stage.config.timings))
-        files = [stage.config.metrics, stage.config.timings] + stage.write_report(metrics, grasps)
-        return {"files": files, "scenes": metrics["accounting"]["scenes"]}
+        return {"figures": [chunk_figures(state.data_dir, k) for k in self.ks]}
 
 
 class ReportStage(SinkStage):
+    """The chunks' figures are read on the executor, :data:`CHUNKS_PER_TASK` chunks a task; the metrics,
+    plots and preview are made from them in the stage's process (sums, concatenations in chunk order and
+    quantiles: linear in the grasps and scenes, with numpy)."""
+
     name = "report"
     sections_read = ("shard",)  # shard.out_dir: where the preview's samples come from
     sources = CHUNKED + ("shard", "evaluate")
     config_cls = ReportConfig
+    spread_outputs = True
     code = ("stages/report.py", "stages/report_plots.py")
 
     def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
         return Path(".")  # metrics, timings and plots_dir are paths from the working directory
 
     def plan(self, ctx: SinkContext) -> list[ReportTask]:
-        return [ReportTask()]
+        ks = report_chunks(ctx.data_dir)
+        return [ReportTask(tuple(ks[i:i + CHUNKS_PER_TASK])) for i in range(0, len(ks), CHUNKS_PER_TASK)]
 
     def finish(self, ctx: SinkContext, records: list[dict]) -> dict:
-        n = records[0]["scenes"]
-        return {"files": records[0]["files"], "n_in": n, "n_out": n}
+        metrics, grasps = build_metrics(ctx.data_dir, [f for r in records for f in r["figures"]])
+        write_json(metrics, Path(self.config.metrics))
+        logs = {p.stem: json.loads(p.read_text()) for p in sorted((ctx.data_dir / "_logs").glob("*.json"))}
+        write_json(logs, Path(self.config.timings))
+        files = [self.config.metrics, self.config.timings] + self.write_report(metrics, grasps)
+        n = metrics["accounting"]["scenes"]
+        return {"files": files, "n_in": n, "n_out": n}
 
     def write_report(self, metrics: dict, grasps: Grasps) -> list[str]:
         """The plots and their tables, and ``preview.png`` (with ``preview.json``: the ids shown) from the

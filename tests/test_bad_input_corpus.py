@@ -461,7 +461,7 @@ def dag(tmp_path_factory) -> DagRun:
             run_stage(make_stage(get_stage(name), params), root / "data", progress=False)
         assert len(srv.requests) == 10
     run_stage(make_stage(get_stage("shard"), params), root / "data", progress=False)
-    return DagRun(root, build_metrics(root / "data"))
+    return DagRun(root, build_metrics(root / "data")[0])
 
 
 def dag_accounting(env: Env) -> None:

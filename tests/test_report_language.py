@@ -42,3 +42,42 @@ def test_language_stats_by_hand():
 
 def test_no_scenes():
     assert language_stats([]) == {"scenes": 0}
+
+
+def test_language_counts_of_consecutive_chunks_merge_to_one_pass():
+    from stages.report import LanguageCounts
+
+    scenes = [
+        {"description": "A red mug sits on a table.", "objects": [{"name": "mug", "parts": ["handle", "body"]}],
+         "instructions": [{"level": "object", "text": "Give me the mug."}]},
+        {"description": "A chef's knife, well-worn.", "objects": [{"name": "knife", "parts": ["handle", "blade"]},
+                                                              {"name": "mug", "parts": ["handle"]}],
+         "instructions": [{"level": "part", "text": "Hold the knife by its handle."}]},
+        {"description": "Two mugs.", "objects": [], "instructions": []},
+    ]
+    merged = LanguageCounts()
+    for part in (scenes[:1], scenes[1:]):
+        counts = LanguageCounts()
+        for s in part:
+            counts.add(s)
+        merged.merge(counts)
+    stats = merged.stats()
+    assert stats == language_stats(scenes)
+    assert stats["description_words"]["histogram"]["0-9"] == 3 and stats["vocabulary_words"] == 11
+    assert stats["object_names"]["top"] == {"mug": 2, "knife": 1} and stats["part_names"]["top"]["handle"] == 3
+
+
+def test_grasps_of_consecutive_chunks_count_their_samples_after_the_earlier_ones():
+    import numpy as np
+
+    from stages.report import Grasps
+
+    def part(keys, n_samples):
+        keys = np.array(keys, np.int64).reshape(-1, 3)
+        return Grasps(np.ones(len(keys)), np.ones(len(keys), bool), np.array([None] * len(keys), object), keys,
+                      np.ones(n_samples))
+
+    g = Grasps.concat([part([[0, 0, 0], [0, 0, 0], [1, 0, 0]], 2), part([[0, 0, 0]], 1)])
+    assert g.keys[:, 0].tolist() == [0, 0, 1, 2]  # the second chunk's sample 0 is the run's sample 2
+    n, pos = g.per_group("part")
+    assert n.tolist() == [2, 1, 1] and pos.tolist() == [2, 1, 1]
