@@ -70,6 +70,7 @@ class RunSummary:
     chunks_skipped: int = 0
     seconds: float = 0.0
     computed_in: int = 0
+    phases: dict = field(default_factory=dict)  # a sink's seconds per step: chunks, plan, tasks, finish
 
     def line(self) -> str:
         reasons = ", ".join(f"{n} {r}" for r, n in sorted(self.reasons.items())) or "none"
@@ -197,7 +198,7 @@ def run_stage(
         s = r.summary
         write_json({"stage": stage.name, "seconds": round(s.seconds, 3), "computed_in": s.computed_in,
                     "samples_per_s": round(s.computed_in / s.seconds, 2) if s.seconds else None,
-                    "chunks": s.chunks, "chunks_skipped": s.chunks_skipped},
+                    "chunks": s.chunks, "chunks_skipped": s.chunks_skipped, **({"phases": s.phases} if s.phases else {})},
                    data_dir / "_logs" / f"{stage.name}.json")
     return r.summary
 
@@ -348,8 +349,17 @@ def _run_sink(r: _Run) -> None:
     stage = r.stage
     assert isinstance(stage, SinkStage)
     ledger, out = stage.out_dir, r.out_dir
+    mark = time.perf_counter()
+
+    def phase(name: str) -> None:
+        nonlocal mark
+        now = time.perf_counter()
+        r.summary.phases[name] = round(now - mark, 3)
+        mark = now
+
     if stage.upstream is not None:
         _run_chunked(r, ledger)
+        phase("chunks")
     own = ChunkStore(ledger)
     fp = fingerprint({**stage.identity(), "selection": r.selection.as_dict(),
                       "inputs": {s: input_fingerprints(r.data_dir, s) for s in stage.sources},
@@ -363,7 +373,14 @@ def _run_sink(r: _Run) -> None:
         return
     ctx = SinkContext(r.data_dir, ledger, out, r.selection, r.progress, r.log)
     tasks = stage.plan(ctx)
-    records = list(r.map(tasks, ledger, spreadable=stage.spread_outputs))
+    phase("plan")
+    bar = progress_bar(len(tasks), stage.name, enabled=r.progress, unit="task")
+    records = []
+    for record in r.map(tasks, ledger, spreadable=stage.spread_outputs):
+        records.append(record)
+        bar.update(1)
+    bar.close()
+    phase("tasks")
     result = stage.finish(ctx, records)
     files = {f: (out / f).stat().st_size for f in sorted(result["files"])}
     counted = {"n_in": result["n_in"], "n_out": result["n_out"], "n_rejected": result.get("n_rejected", 0),
@@ -374,6 +391,7 @@ def _run_sink(r: _Run) -> None:
         r.summary.computed_in += result["n_in"]
     write_json({"stage": stage.name, "fingerprint": fp, "files": files, **counted,
                 **{k: v for k, v in result.items() if k not in ("files", *counted)}}, ledger / OUTPUTS)
+    phase("finish")
 
 
 KINDS: dict[str, Callable[[_Run], None]] = {"chunked": _run_chunked, "whole": _run_whole, "sink": _run_sink}
@@ -415,10 +433,10 @@ class _NoBar:
         pass
 
 
-def progress_bar(total: int | None, name: str, enabled: bool):
+def progress_bar(total: int | None, name: str, enabled: bool, unit: str = "sample"):
     if not enabled:
         return _NoBar()
     from tqdm import tqdm
 
     tqdm.monitor_interval = 0  # no monitor thread: the local executor forks only a single-threaded process
-    return tqdm(total=total, desc=name, unit="sample", file=sys.stderr, disable=None, leave=False, dynamic_ncols=True)
+    return tqdm(total=total, desc=name, unit=unit, file=sys.stderr, disable=None, leave=False, dynamic_ncols=True)

@@ -31,10 +31,13 @@ def _run_dag(root: Path, executor: str) -> None:
     params.write_text(
         "seed: 3\nchunk_size: 3\nscenes: {num_scenes: 12}\n"
         "render: {width: 160, height: 160}\n"
-        f"shard: {{out_dir: {root / 'shards'}, max_rows: 5}}\n"
+        f"shard: {{out_dir: {root / 'shards'}, max_rows: 5, row_group_rows: 2}}\n"
+        f"evaluate: {{shards: {root / 'shards'}, max_images: 3}}\n"
+        f"report: {{metrics: {root / 'metrics.json'}, timings: {root / 'timings.json'}, plots_dir: {root / 'report'}, "
+        f"preview: 2}}\n"
         f"executor: {executor}\n"
     )
-    for stage in DAG:
+    for stage in DAG + ("evaluate", "report"):
         assert main(["--params", str(params), "run", stage, "--data", str(root / "data"), "--no-progress"]) == 0, stage
 
 
@@ -59,6 +62,22 @@ def test_local_pool_and_ray_write_the_serial_bytes(tmp_path, ray_local):
             assert _tree(tmp_path / other / "data" / stage) == serial, (other, stage)
     shards = _tree(tmp_path / "serial" / "shards")
     assert shards and _tree(tmp_path / "pool" / "shards") == shards == _tree(tmp_path / "ray" / "shards")
+    evaluation = (tmp_path / "serial" / "data" / "evaluate" / "grasp_eval.json").read_bytes()
+    import pyarrow.parquet as pq
+
+    from pipeline.shards import shard_files
+
+    per_split = {s: sum(pq.ParquetFile(f).metadata.num_rows for f in shard_files(tmp_path / "serial" / "shards", [s]))
+                 for s in ("base", "new")}
+    assert json.loads(evaluation)["objects"]["rows"] == sum(min(3, n) for n in per_split.values())  # tasks of 2 rows, 1
+    report = _tree(tmp_path / "serial" / "report")
+    assert "preview.png" in report
+    for other in ("pool", "ray"):
+        theirs = json.loads((tmp_path / other / "data" / "evaluate" / "grasp_eval.json").read_bytes())
+        assert theirs.pop("config")["shards"] == str(tmp_path / other / "shards")  # the one path in it
+        assert theirs == {k: v for k, v in json.loads(evaluation).items() if k != "config"}, other
+        assert (tmp_path / other / "metrics.json").read_bytes() == (tmp_path / "serial" / "metrics.json").read_bytes()
+        assert _tree(tmp_path / other / "report") == report, other
 
 
 # --- a stage whose chunk fails, run on a pool --------------------------------------------------------------
