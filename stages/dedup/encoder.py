@@ -126,12 +126,12 @@ class Encoder:
 
     def _collect(self, submitted) -> Encoded:
         ids, batches, arrays = submitted
-        outs = [_forward(self.scorer._model, a, self.device) for a in arrays]
         lens = np.array([len(x) for x in ids], dtype=np.int64)
         offsets = np.concatenate([[0], np.cumsum(lens)]).astype(np.int64)
         tokens = np.empty((offsets[-1], self.dim), np.float32)
         pooled = np.empty((len(ids), self.dim), np.float32)
-        for batch, (tok, pool) in zip(batches, outs):
+        for batch, a in zip(batches, arrays):  # each batch's output goes to its place at once: one copy in memory
+            tok, pool = _forward(self.scorer._model, a, self.device)
             for j, i in enumerate(batch):
                 tokens[offsets[i]:offsets[i + 1]] = tok[j]
                 pooled[i] = pool[j]
