@@ -159,7 +159,16 @@ class Grasps:
         cols = {"part": slice(0, 3), "object": slice(0, 2)}[level]
         if len(self.torque) == 0:
             return np.zeros(0), np.zeros(0)
-        _, inv = np.unique(self.keys[:, cols], axis=0, return_inverse=True)
+        keys = self.keys[:, cols]
+        if keys.min() >= 0 and keys[:, 0].max() < 2**31 and keys[:, 1:].max(initial=0) < 2**16:
+            # one int64 a grasp, in the same order as the rows (row, object, part): a 1-D sort, not a
+            # row-wise one (which took 0.1 s per 30,000 grasps)
+            packed = keys[:, 0] << 32
+            for j in range(1, keys.shape[1]):
+                packed |= keys[:, j] << (32 - 16 * j)
+            _, inv = np.unique(packed, return_inverse=True)
+        else:
+            _, inv = np.unique(keys, axis=0, return_inverse=True)
         inv = inv.reshape(-1)
         return (np.bincount(inv).astype(np.float64),
                 np.bincount(inv, weights=self.positive.astype(np.float64)))
