@@ -1,6 +1,6 @@
 """Stage evaluate: base-to-new grasp success of the configured nets and baselines on the shards.
 
-Runs :func:`stages.grasp.evaluation.evaluate` (target given, teacher grasps from the true masks) on the
+Scores with :mod:`stages.grasp.evaluation` (target given, teacher grasps from the true masks) on the
 shards the shard stage wrote, for each weights file in ``evaluate.weights`` and, with
 ``evaluate.baselines``, the minimum-area-rectangle and antipodal baselines. The teacher uses the
 ``grasp.antipodal`` and ``filter`` sections, as the grasp and filter stages do. The result goes to
@@ -8,8 +8,9 @@ shards the shard stage wrote, for each weights file in ``evaluate.weights`` and,
 printed by ``python -m pipeline eval-grasps``, which takes any weights on any shards.
 
 The stage scores the first ``evaluate.max_images`` images of each split (2,000 by default), so its cost
-stops growing with the run: it takes 0.11-0.14 s an image on one core (`bench/bench_scale.py`, 1,000
-and 10,000 scenes), which is 30-38 hours for a million images and 7-9 minutes for the capped 4,000. At
+stops growing with the run: it takes 0.11-0.15 s an image on one core (`bench/bench_scale.py`,
+`bench/bench_sinks.py`), which is 30-40 hours for a million images and 7-10 core-minutes for the capped
+4,000, spread over the executor a row group (64 images) a task, so about 10 s on 64 workers. At
 about three objects an image, 2,000 images put the standard error of a success rate near 0.8,
 sqrt(p (1 - p) / n), below 0.01.
 """
