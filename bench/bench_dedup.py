@@ -4,7 +4,7 @@ workers side by side, against a reference keep-first result and against all-pair
 Usage (from the repository root)::
 
     OMP_NUM_THREADS=1 python bench/bench_dedup.py [--n 100000] [--workers 1,2] [--reference bbc70d1]
-                                                  [--ref 2000] [--tiles]
+                                                  [--growth 200000] [--ref 2000] [--tiles]
 
 Scenes are template scenes (``TemplateBackend``, scene i drawn with ``default_rng([seed, i])``); a share
 ``--dup`` of them is replaced by an edited copy of an earlier scene (the same text; words swapped,
@@ -13,9 +13,13 @@ threshold and some above.
 
 1. Scale (``--n``): ``stages.dedup.keep_first_texts`` on N scenes with each worker count of
    ``--workers`` (the local pool executor; 1 = in the process), each in a fresh process of its own, one
-   after the other: wall time, peak RSS of the process and of its largest worker, peak scratch (the
+   after the other: wall time, peak RSS of the process and of its largest worker, the peak memory of the
+   run (the sum of the proportional set sizes of the process and its workers, sampled every 0.2 s: a
+   page the forked workers share counts once), peak scratch (the
    work folder, sampled every 0.2 s), exact BERTScore evaluations, scenes encoded again to score; the
    decisions of every worker count must be identical (exit status 1 otherwise).
+   ``--growth M``: then M scenes once with the largest worker count: (time ratio) / (size ratio) from N,
+   peak memory of the run, scratch, kept count.
 2. Reference (``--reference REV``): the keep-first implementation of commit REV (before the stage ran on
    the executors: top-``--ref-k`` earlier *kept* scenes by pooled cosine, no gate, exact F1; measured
    equal to all-pairs) on the same N scenes: recall and precision of (1) against it, and its wall time.
@@ -142,7 +146,29 @@ def tile_rates(blocks=(1024, 2048, 4096), dims: int = 384, seconds: float = 2.0)
 SAMPLER = """
 import os, sys, time
 root, stop, out = sys.argv[1:4]
-peak = 0
+run = os.getppid()  # the process of the run: it and its workers are measured
+
+
+def tree(pid):
+    try:
+        kids = [int(c) for t in os.listdir(f"/proc/{pid}/task")
+                for c in open(f"/proc/{pid}/task/{t}/children").read().split()]
+    except OSError:
+        return []
+    return [pid] + [p for k in kids if k != os.getpid() for p in tree(k)]
+
+
+def pss(pid):  # proportional set size, kB: a page shared by forked workers counts once in the sum
+    try:
+        for line in open(f"/proc/{pid}/smaps_rollup"):
+            if line.startswith("Pss:"):
+                return int(line.split()[1])
+    except OSError:
+        pass
+    return 0
+
+
+peak = peak_mem = 0
 while not os.path.exists(stop):
     total = 0
     for d, _, files in os.walk(root):
@@ -152,8 +178,9 @@ while not os.path.exists(stop):
             except OSError:
                 pass
     peak = max(peak, total)
+    peak_mem = max(peak_mem, sum(pss(p) for p in tree(run)))
     time.sleep(0.2)
-open(out, "w").write(str(peak))
+open(out, "w").write(f"{peak} {peak_mem * 1024}")
 """
 
 
@@ -178,13 +205,13 @@ def one_run(n: int, seed: int, dup: float, workers: int, config: DedupConfig, ou
     open(stop, "w").close()
     sampler.wait()
     with open(peak_file) as f:
-        peak = int(f.read())
+        peak, peak_mem = (int(v) for v in f.read().split())
     os.rmdir(work)
     me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
     found = {i: [d.nearest, d.score] for i, d in enumerate(decisions) if not d.kept}
     with open(out, "w") as f:
         json.dump({"wall": wall, "rss_main": me.ru_maxrss / 1024, "rss_worker": kids.ru_maxrss / 1024,
-                   "scratch_peak": peak, "stats": stats, "found": found}, f)
+                   "scratch_peak": peak, "pss_peak": peak_mem, "stats": stats, "found": found}, f)
 
 
 def reference_run(n: int, seed: int, dup: float, rev: str, k: int, workers: int, out: str) -> None:
@@ -226,6 +253,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=100_000, help="scenes of the scale run (0: skip it)")
     ap.add_argument("--workers", default="1,2", help="worker counts of the scale run, comma-separated")
+    ap.add_argument("--growth", type=int, default=0,
+                    help="also run this many scenes with the largest worker count: time and memory growth from --n")
     ap.add_argument("--reference", default=None, help="commit whose stages/dedup.py is the reference (2)")
     ap.add_argument("--ref-k", type=int, default=16, help="candidates of the reference implementation")
     ap.add_argument("--ref", type=int, default=2000, help="scenes of the all-pairs comparison (0: skip it)")
@@ -266,7 +295,7 @@ def main(argv=None) -> int:
         hit = sum(1 for i, j in planted.items() if first["found"].get(i, (None,))[0] == j)
         lines += ["", f"scale: {args.n} template scenes ({len(planted)} planted near-copies, {hit} found with "
                       f"their source)",
-                  f"  {'workers':>7} {'wall s':>8} {'speed-up':>8} {'RSS MB main':>11} {'RSS MB worker':>13} "
+                  f"  {'workers':>7} {'wall s':>8} {'speed-up':>8} {'RSS MB main':>11} {'RSS MB worker':>13} {'run MB':>7} "
                   f"{'scratch MB':>10} {'B/scene':>7} {'exact evals':>11} {'rescored':>9} {'clusters':>8} "
                   f"{'dropped':>7} {'same':>5}"]
         base = runs[min(runs)]["wall"]
@@ -275,9 +304,21 @@ def main(argv=None) -> int:
             ok &= same
             st = r["stats"]
             lines.append(f"  {w:7d} {r['wall']:8.1f} {base / r['wall']:8.2f} {r['rss_main']:11.0f} "
-                         f"{r['rss_worker'] if w > 1 else 0:13.0f} {r['scratch_peak'] / 1e6:10.1f} "
+                         f"{r['rss_worker'] if w > 1 else 0:13.0f} {r['pss_peak'] / 2**20:7.0f} {r['scratch_peak'] / 1e6:10.1f} "
                          f"{r['scratch_peak'] / args.n:7.0f} {st['exact_pairs']:11,d} {st['rescored']:9,d} "
                          f"{st['clusters']:8d} {len(r['found']):7d} {str(same):>5}")
+        if args.growth:
+            w = max(runs)
+            big = _sub(["--n", str(args.growth)] + common[2:] + ["--one", str(w)])
+            r = runs[w]
+            growth = (big["wall"] / r["wall"]) / (args.growth / args.n)
+            lines += [f"  growth: {args.growth} scenes on {w} workers in {big['wall']:.1f} s, "
+                      f"{big['wall'] / r['wall']:.3f}x the time for {args.growth / args.n:.2f}x the scenes: "
+                      f"(time ratio) / (size ratio) = {growth:.3f}; peak memory of the run {big['pss_peak'] / 2**30:.2f} GB "
+                      f"(RSS {big['rss_main']:.0f} MB main, {big['rss_worker'] if w > 1 else 0:.0f} MB the largest worker); "
+                      f"scratch {big['scratch_peak'] / 1e6:.1f} MB = {big['scratch_peak'] / args.growth:.0f} B/scene; "
+                      f"{big['stats']['exact_pairs']:,d} exact evals, {len(big['found'])} dropped, "
+                      f"{args.growth - len(big['found'])} kept"]
         if args.reference:
             ref = _sub(common + ["--reference-one", "--reference", args.reference, "--ref-k", str(args.ref_k),
                                  "--workers", args.workers])
