@@ -208,11 +208,6 @@ def chunk_grasps(t) -> Grasps:
                   reason=reason, keys=keys.reshape(-1, 3), positive_per_sample=t.column("n_positive").to_numpy())
 
 
-def load_grasps(fstore: ChunkStore) -> Grasps:
-    """The filter stage's grasps (:class:`Grasps`), chunk by chunk in chunk order."""
-    return Grasps.concat([chunk_grasps(fstore.read(k, ["grasps", "n_positive"])) for k in fstore.chunks()])
-
-
 @dataclass
 class ChunkFigures:
     """What the report reads of chunk ``k`` (:func:`chunk_figures`): every stage's manifest and the ids it
