@@ -155,6 +155,41 @@ def test_the_gate_prunes_candidates_by_pooled_cosine():
     assert pairs == 3 and [x.kept for x in d] == [True, False, False] and d[2].nearest == 0  # C ~ A: 0.75
 
 
+def test_spread_labels_moves_a_scene_to_its_partners_group_by_hand():
+    # two triangles of pairs, 0-1-2 and 3-4-5, joined by the pair 3-2; scene 2 starts in the second group.
+    # Round 1: scene 2 sees itself (1) and 0, 1, 3 (0, 0, 1): two votes each, the lower label wins; 0, 1
+    # keep 0 and 3, 4, 5 keep 1. Round 2 changes nothing. -1 neither votes nor is kept when there is a
+    # vote; scene 6, in no pair, keeps its label.
+    q = np.array([1, 2, 2, 4, 5, 5, 3])
+    c = np.array([0, 0, 1, 3, 3, 4, 2])
+    before = np.array([0, 0, 1, 1, 1, 1, 5])
+    after = dd.spread_labels(q, c, before)
+    assert after.tolist() == [0, 0, 0, 1, 1, 1, 5] and before.tolist() == [0, 0, 1, 1, 1, 1, 5]
+
+    def encodings(label):  # what the score step encodes: each scene of a group's pairs, once per group
+        g = label[q]
+        return len(set(zip(g, q)) | set(zip(g, c)))
+
+    assert (encodings(before), encodings(after)) == (2 + 6, 3 + 4)  # {0, 1} + {0..5}, then {0, 1, 2} + {2..5}
+    assert dd.spread_labels(np.array([1]), np.array([0]), np.array([-1, 0])).tolist() == [0, 0]
+    assert dd.spread_labels(q[:0], c[:0], before).tolist() == before.tolist()
+
+
+def test_clusters_and_groups_do_not_change_decisions():
+    # near-copies of A and of a second family, spread through 24 scenes: with one cluster, and with three
+    # (k-means runs on at most n / 8 of them), so pairs cross clusters and groups
+    other = [words(*range(10, 18)), words(*range(10, 17), 35), words(*range(11, 18), 36)]
+    texts = [[A, B, C, D][i % 4] if i % 2 else other[i % 3] for i in range(24)]
+    ref, _ = decide(texts, block=4, gate=0.5)  # the gate keeps the families apart (cosine 0 across)
+    for cluster in (1, 8, 24):
+        config = DedupConfig(threshold=0.85, candidates=64, block=4, gate=0.5, cluster_scenes=cluster,
+                             sample_scenes=len(texts))
+        stats = {}
+        assert keep_first_texts(texts, config, encoder=Bow(), stats=stats) == ref
+        assert stats["clusters"] == {1: 3, 8: 3, 24: 1}[cluster]
+        assert stats["score_tasks"] >= (2 if stats["clusters"] > 1 else 1)
+
+
 def test_block_boundaries_do_not_change_decisions():
     texts = [A, D, B, words(*range(10, 18)), C, words(*range(10, 17), 35), A, D]
     ref, _ = decide(texts)

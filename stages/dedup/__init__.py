@@ -27,10 +27,14 @@ bit, do not depend on the chunk size, the workers or the executor), as tasks the
    multiply-adds in all, spread over the blocks; no N x N matrix. The task also gives each scene its
    cluster: the nearest of ``N / cluster_scenes`` centroids of a spherical k-means on the pooled
    embeddings of the first ``sample_scenes`` scenes (:func:`kmeans`, run here with no random draw).
-3. **Score** each cluster (:class:`ScoreTask`): the exact BERTScore F1 of every pair whose scene is in
-   it. The scenes of those pairs, the cluster's own and the candidates from other clusters, are encoded
-   here, token embeddings and all, each once per cluster: since near neighbours mostly share a cluster,
-   a scene is encoded about twice in all (step 1 and here), whatever N, and no token embedding is stored.
+3. **Score** each group (:class:`ScoreTask`): the exact BERTScore F1 of every pair whose scene is in
+   it. A scene's group is its cluster, moved by three rounds of label propagation over the candidate
+   pairs (:func:`spread_labels`, in the stage's process, O(P log P) for P pairs) towards the group of its
+   partners. The scenes of a group's pairs, its own and the candidates from other groups, are encoded
+   here, token embeddings and all, each once per group, and no token embedding is stored. Near
+   neighbours by pooled cosine do not all share a cluster: on 24,576 template scenes (12 clusters) the
+   step encodes 0.88 scenes a scene with the k-means clusters alone, 0.78 after the rounds, against
+   0.67 (the scenes in any pair) with a single group.
 4. **Decide** (:func:`keep_first`, in the stage's process): in index order, a scene is dropped iff a
    *kept* candidate scores above the threshold, matched to the best-scoring kept candidate (equal: the
    earliest). A kept scene's ``nearest_id`` / ``nearest_score`` are its best kept candidate's (null when
@@ -69,12 +73,13 @@ from pipeline.config import require
 from pipeline.stage import WholeContext, WholeInputStage
 from pipeline.store import fingerprint
 from stages.dedup.encoder import Encoded, Encoder, bertscore_f1
-from stages.dedup.retrieval import kmeans, nearest_centroid, retrieve
+from stages.dedup.retrieval import kmeans, nearest_centroid, retrieve, spread_labels
 from stages.dedup.steps import Decision, keep_first, run_steps
 from stages.dedup.tasks import BlockSource
 
 __all__ = ["DedupConfig", "DedupStage", "Decision", "Encoded", "Encoder", "bertscore_f1", "find_duplicates",
-           "keep_first", "keep_first_texts", "kmeans", "nearest_centroid", "retrieve"]
+           "keep_first", "keep_first_texts", "kmeans", "nearest_centroid", "retrieve",
+           "spread_labels"]
 
 
 @dataclass(frozen=True)

@@ -86,3 +86,37 @@ def kmeans(x: np.ndarray, k: int, iterations: int = 10) -> np.ndarray:
 def nearest_centroid(x: np.ndarray, centroids: np.ndarray) -> np.ndarray:
     """The index of each row's most similar centroid (equal: the lower index)."""
     return np.argmax(_dot_t(np.ascontiguousarray(x, np.float32), centroids), axis=1).astype(np.int64)
+
+
+def spread_labels(q: np.ndarray, c: np.ndarray, label: np.ndarray, iterations: int = 3) -> np.ndarray:
+    """Labels of the scenes after ``iterations`` rounds of label propagation over the candidate pairs
+    (``q``, ``c``): each round, every scene in a pair takes the label most common among itself and its
+    partners (equal counts: the lower label), all at once; -1 (no label) neither votes nor is taken, a
+    scene with no vote keeps its own. A copy; ``label`` is unchanged. Pure, deterministic, and
+    O(iterations P log P) for P pairs.
+
+    The score step encodes every scene of its group's pairs once per group, so a pair whose scenes carry
+    different labels costs an extra encoding; the k-means clusters cut many such pairs (near neighbours
+    by pooled cosine are not all in one cluster), and the rounds move scenes to their partners' group."""
+    label = np.asarray(label, np.int64).copy()
+    if not len(q):
+        return label
+    q, c = np.asarray(q, np.int64), np.asarray(c, np.int64)
+    scene = np.unique(np.concatenate([q, c]))
+    who = np.concatenate([q, c, scene])  # a scene, and whose label it sees: partners both ways, and itself
+    sees = np.concatenate([c, q, scene])
+    width = int(label.max()) + 2
+    for _ in range(iterations):
+        vote = label[sees]
+        has = vote >= 0
+        keys, counts = np.unique(who[has] * width + vote[has], return_counts=True)
+        s, v = keys // width, keys % width
+        order = np.lexsort((v, -counts, s))  # per scene: the most votes first, then the lower label
+        s, v = s[order], v[order]
+        first = np.flatnonzero(np.diff(np.concatenate([[-1], s])))
+        new = label.copy()
+        new[s[first]] = v[first]
+        if np.array_equal(new, label):
+            break
+        label = new
+    return label

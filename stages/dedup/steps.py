@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from pipeline.store import fingerprint
-from stages.dedup.retrieval import kmeans
+from stages.dedup.retrieval import kmeans, spread_labels
 from stages.dedup.tasks import BlockSource, EncodeTask, RetrieveTask, ScoreTask
 
 if TYPE_CHECKING:
@@ -75,8 +75,9 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     cluster = np.full(n, -1, np.int64)
     for r in found:
         cluster[r["b"] * block: r["b"] * block + len(r["cluster"])] = r["cluster"]
-    # step 3, by cluster of the query: a pair's candidate from another cluster is encoded there too
-    group = cluster[q]
+    # step 3, by group of the query: the clusters, moved towards the scenes' partners (spread_labels); a
+    # pair's candidate from another group is encoded there too
+    group = spread_labels(q, c, cluster)[q]
     order = np.lexsort((c, q, group))
     q, c, group = q[order], c[order], group[order]
     bounds = np.flatnonzero(np.diff(np.concatenate([[-1], group, [-2]]))) if len(q) else np.zeros(1, np.int64)
