@@ -6,62 +6,62 @@
 stages:
   scenes:
     cmd: python -m pipeline run scenes
-    deps: [pipeline, schemas, stages/__init__.py, stages/scenes, prompts/catalog.yaml, prompts/materials.yaml, prompts/templates.yaml, prompts/lvis_v1_categories.tsv, prompts/llm]
+    deps: [pipeline, schemas, domain, stages/__init__.py, stages/scenes, prompts/catalog.yaml, prompts/materials.yaml, prompts/templates.yaml, prompts/lvis_v1_categories.tsv, prompts/llm]
     params: [seed, chunk_size, scenes]
     outs:
       - data/scenes: {persist: true, cache: false}
   dedup:
     cmd: python -m pipeline run dedup
-    deps: [pipeline, schemas, stages/__init__.py, stages/dedup, data/scenes]
+    deps: [pipeline, schemas, domain, stages/__init__.py, stages/dedup, data/scenes]
     params: [dedup]
     outs:
       - data/dedup: {persist: true, cache: false}
   render:
     cmd: python -m pipeline run render
-    deps: [pipeline, schemas, stages/__init__.py, stages/render, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/dedup]
+    deps: [pipeline, schemas, domain, stages/__init__.py, stages/render, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/dedup]
     params: [seed, render]
     outs:
       - data/render: {persist: true, cache: false}
   ground:
     cmd: python -m pipeline run ground
-    deps: [pipeline, schemas, stages/__init__.py, stages/ground, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/render, data/dedup]
+    deps: [pipeline, schemas, domain, stages/__init__.py, stages/ground, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/render, data/dedup]
     params: [ground]
     outs:
       - data/ground: {persist: true, cache: false}
   grasp:
     cmd: python -m pipeline run grasp
-    deps: [pipeline, schemas, stages/__init__.py, stages/grasp, stages/filter, stages/render, models/graspnet/graspnet.safetensors, data/ground, data/render]
+    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/grasp, stages/filter, stages/render, models/graspnet/graspnet.safetensors, data/ground, data/render]
     params: [seed, grasp]
     outs:
       - data/grasp: {persist: true, cache: false}
   filter:
     cmd: python -m pipeline run filter
-    deps: [pipeline, schemas, stages/__init__.py, stages/filter, data/grasp, data/ground]
+    deps: [pipeline, schemas, domain, stages/__init__.py, stages/filter, data/grasp, data/ground]
     params: [filter]
     outs:
       - data/filter: {persist: true, cache: false}
   split:
     cmd: python -m pipeline run split
-    deps: [pipeline, schemas, stages/__init__.py, stages/split.py, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/filter, data/dedup, data/ground]
+    deps: [pipeline, schemas, domain, stages/__init__.py, stages/split.py, prompts/catalog.yaml, prompts/materials.yaml, prompts/lvis_v1_categories.tsv, data/filter, data/dedup, data/ground]
     params: [split]
     outs:
       - data/split: {persist: true, cache: false}
   shard:
     cmd: python -m pipeline run shard
-    deps: [pipeline, schemas, stages/__init__.py, stages/shard.py, schemas/README.md, schemas/shard_features.json, data/split, data/dedup, data/render, data/ground, data/grasp, data/filter]
+    deps: [pipeline, schemas, domain, dataset, stages, schemas/README.md, schemas/shard_features.json, data/split, data/dedup, data/render, data/ground, data/grasp, data/filter]
     params: [seed, shard]
     outs:
       - shards
       - data/shard: {persist: true, cache: false}
   evaluate:
     cmd: python -m pipeline run evaluate
-    deps: [pipeline, schemas, stages/__init__.py, stages/evaluate.py, stages/grasp, stages/filter, stages/render, models/graspnet/graspnet.safetensors, shards, data/shard]
+    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/evaluate.py, stages/grasp, stages/filter, stages/render, models/graspnet/graspnet.safetensors, shards, data/shard]
     params: [seed, evaluate, grasp, filter]
     outs:
       - data/evaluate: {cache: false}
   report:
     cmd: python -m pipeline run report
-    deps: [pipeline, schemas, stages/__init__.py, stages/report.py, stages/report_plots.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard, data/evaluate, shards]
+    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/report.py, stages/report_plots.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard, data/evaluate, shards]
     params: [report, shard]
     metrics:
       - metrics.json: {cache: false}
@@ -73,7 +73,7 @@ stages:
   train_grasp:
     cmd: python -m pipeline --params models/graspnet/train-data.yaml train-grasp
     frozen: true
-    deps: [pipeline, schemas, stages/__init__.py, stages/grasp, stages/filter, stages/render, models/graspnet/train-data.yaml, data/train/shards]
+    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/grasp, stages/filter, stages/render, models/graspnet/train-data.yaml, data/train/shards]
     outs:
       - models/graspnet/graspnet.safetensors: {cache: false}
       - models/graspnet/graspnet.json: {cache: false}

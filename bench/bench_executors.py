@@ -98,8 +98,8 @@ def shard_reads(shards: Path, tmp: Path) -> dict[str, float]:
     import datasets
     import pyarrow.parquet as pq
 
-    from pipeline.images import decode_image
-    from pipeline.shards import shard_files
+    from domain.images import decode_image
+    from dataset.shards import shard_files
 
     files = shard_files(shards)
     rows = sum(pq.ParquetFile(f).metadata.num_rows for f in files)

@@ -148,7 +148,7 @@ def main() -> None:
 
     import schemas
     from pipeline.config import RunParams, build
-    from pipeline.images import decode_image
+    from domain.images import decode_image
     from pipeline.ids import rng_for
     from pipeline.runner import run_stage
     from pipeline.store import ChunkStore

@@ -196,7 +196,7 @@ def _eval_grasps(args: argparse.Namespace, params: dict) -> int:
 
 
 def _preview(args: argparse.Namespace, params: dict) -> int:
-    from pipeline.preview import write_preview
+    from dataset.preview import write_preview
 
     if args.n < 1:
         raise ConfigError(f"--n must be >= 1, got {args.n}")
@@ -250,10 +250,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "preview":
             return _preview(args, params)
         if args.command == "export":
-            from pipeline.export import export
+            from dataset.export import export
 
             shards = Path(args.shards or (params.get("shard") or {}).get("out_dir", "shards"))
-            from pipeline.shards import shard_files
+            from dataset.shards import shard_files
 
             try:
                 if not shard_files(shards):

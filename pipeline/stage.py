@@ -39,7 +39,7 @@ from pipeline.config import RunParams, to_dict
 from pipeline.registry import Registry
 from pipeline.store import code_version
 
-CORE_CODE = ("pipeline", "schemas")
+CORE_CODE = ("pipeline", "schemas", "domain")
 
 
 class MissingInputError(RuntimeError):

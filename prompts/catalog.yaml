@@ -1,6 +1,6 @@
 # Offline object catalog: everyday graspable objects, their part lists and
 # 2-D part geometry for the procedural renderer (stages/render/procedural.py).
-# Loaded and validated by pipeline/catalog.py (load_catalog); see that module
+# Loaded and validated by domain/catalog.py (load_catalog); see that module
 # for the exact rules.
 #
 # Per object:

@@ -68,7 +68,7 @@ def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config
     from itertools import chain, islice
 
     from pipeline.runner import progress_bar
-    from pipeline.shards import shard_rows
+    from dataset.shards import shard_rows
     from stages.grasp.evaluation import evaluate, load_methods
 
     paths = _weights(weights)
@@ -90,7 +90,7 @@ def row_slices(shards: Path, max_images: int | None, limit: int | None = None,
     the files' footers (each file's schema version checked)."""
     import pyarrow.parquet as pq
 
-    from pipeline.shards import shard_files
+    from dataset.shards import shard_files
 
     out, left = [], limit
     for split in splits:
@@ -138,7 +138,7 @@ class EvaluateStage(SinkStage):
     sources = ("shard",)
     config_cls = EvaluateConfig
     spread_outputs = True
-    code = ("stages/__init__.py", "stages/evaluate.py", "stages/grasp", "stages/filter", "stages/render")
+    code = ("stages/__init__.py", "stages/evaluate.py", "dataset", "stages/grasp", "stages/filter", "stages/render")
 
     @property
     def uses_model(self) -> bool:

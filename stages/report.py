@@ -4,7 +4,7 @@ Fig. 2b and 2c), and the end-to-end account (every scene is in a shard or in exa
 Timings of the last full run of each stage go to ``timings.json`` (they vary run to run; the metrics
 do not). ``report.plots_dir`` (``report/``) gets PNG plots of these numbers and of the filter's T~, each
 with a CSV table of the plotted values (:mod:`stages.report_plots`), and ``preview.png``: a contact sheet
-of ``report.preview`` samples of the shards (:mod:`pipeline.preview`)."""
+of ``report.preview`` samples of the shards (:mod:`dataset.preview`)."""
 
 from __future__ import annotations
 
@@ -407,7 +407,7 @@ class ReportStage(SinkStage):
     sources = CHUNKED + ("shard", "evaluate")
     config_cls = ReportConfig
     spread_outputs = True
-    code = ("stages/report.py", "stages/report_plots.py")
+    code = ("stages/report.py", "stages/report_plots.py", "dataset")
 
     def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
         return Path(".")  # metrics, timings and plots_dir are paths from the working directory
@@ -440,7 +440,7 @@ class ReportStage(SinkStage):
             stale.unlink(missing_ok=True)
         if self.config.preview == 0:
             return written
-        from pipeline.preview import write_preview
+        from dataset.preview import write_preview
 
         shards = Path(self.sections["shard"].out_dir)
         try:

@@ -3,7 +3,7 @@
 Output: ``shards/data/<split>-SSSSS-of-NNNNN.parquet`` (splits ``base`` and ``new``; schema
 ``schemas.SHARD``) and the dataset card ``shards/README.md``: a dataset repository as the Hugging Face hub
 lays it out, so ``datasets.load_dataset("shards")`` (the card's ``configs``), ``load_dataset("parquet",
-data_dir="shards")`` (the file names) and a hub push all give the two splits (``pipeline/shards.py``
+data_dir="shards")`` (the file names) and a hub push all give the two splits (``dataset/shards.py``
 finds and version-checks them for every reader). Shards carry Hugging Face ``datasets`` feature
 metadata, so ``datasets`` decodes ``image`` and ``depth`` as Images (depth: a
 16-bit PNG of uint16 millimetres, mode ``I;16``; null where the render backend gave none); pandas/pyarrow
@@ -45,7 +45,7 @@ import schemas
 
 from pipeline.chunk import ChunkContext, Reject, WorkerState
 from pipeline.config import require
-from pipeline.shards import DATA_DIR, SHARD_RE, SPLITS
+from dataset.shards import DATA_DIR, SHARD_RE, SPLITS
 from pipeline.stage import SinkContext, SinkStage
 from pipeline.store import ChunkStore, code_version, fingerprint, write_json, write_parquet
 
@@ -191,7 +191,7 @@ INDEX = pa.schema([("id", pa.string()), ("split", pa.string()), ("bytes", pa.int
 
 def pipeline_version() -> str:
     """The code version every row's provenance names (12 hex digits of the pipeline's code)."""
-    return code_version(("pipeline", "schemas", "stages"))[:12]
+    return code_version(("pipeline", "schemas", "domain", "dataset", "stages"))[:12]
 
 
 def layout(index: list[tuple[int, list[dict]]], config: ShardConfig) -> dict[str, list[list[tuple[int, list[str]]]]]:
@@ -277,7 +277,8 @@ class ShardStage(SinkStage):
     config_cls = ShardConfig
     schema = INDEX
     spread_outputs = True
-    code = ("stages/__init__.py", "stages/shard.py", "schemas/README.md", "schemas/shard_features.json")
+    # every code folder: each row names the pipeline version, a hash of all of them (pipeline_version)
+    code = ("stages", "dataset", "schemas/README.md", "schemas/shard_features.json")
 
     def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
         return debug_dir / "shards" if debug_dir is not None else Path(self.config.out_dir)

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 import schemas
-from pipeline.catalog import load_catalog, load_lvis
+from domain.catalog import load_catalog, load_lvis
 from pipeline.config import require
 from pipeline.chunk import ChunkContext, Reject, WorkerState
 from pipeline.stage import WholeContext, WholeInputStage
@@ -73,7 +73,7 @@ class LvisMatcher:
 
     def _embed_match(self, name: str):
         if self._encoder is None:
-            from pipeline.text_embed import shared_encoder
+            from domain.text_embed import shared_encoder
 
             self._encoder = shared_encoder(self.model)
             self._lvis_emb = self._encoder.encode([c.text for c in self.lvis])

@@ -6,7 +6,7 @@ import pyarrow as pa
 
 import schemas
 from pipeline.config import RunParams
-from pipeline.masks import encode_mask
+from domain.masks import encode_mask
 from pipeline.runner import run_stage
 from pipeline.store import ChunkStore
 from stages.filter import FilterConfig, FilterStage
@@ -36,7 +36,7 @@ def _rejects(data, stage):
 
 
 def test_render_rejects_unknown_objects_and_part_mismatch(tmp_path):
-    from pipeline.catalog import load_catalog
+    from domain.catalog import load_catalog
 
     knife = load_catalog().objects["knife"]
     rows = [
@@ -64,7 +64,7 @@ def test_ground_rejects_a_corrupt_image(tmp_path):
     enc = encode_mask(mask)
     obj = {"object_index": 0, "mask": enc, "parts": [{"part_index": 0, "name": "body", "mask": enc}],
            "pose": {"cx": 0.0, "cy": 0.0, "angle_deg": 0.0, "length_px": 1.0, "flip": False, "depth": 0}}
-    from pipeline.images import encode_png
+    from domain.images import encode_png
 
     good = encode_png(np.random.default_rng(0).integers(0, 256, (32, 32, 3), dtype=np.uint8))  # not blank
     rows = [

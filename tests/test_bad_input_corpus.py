@@ -37,8 +37,8 @@ import schemas
 from chat_server import Answer, ChatServer, good_scene_text
 from pipeline.cli import main
 from pipeline.config import RunParams, build
-from pipeline.images import encode_depth_png, encode_png
-from pipeline.masks import encode_mask
+from domain.images import encode_depth_png, encode_png
+from domain.masks import encode_mask
 from pipeline.runner import AccountingError, make_stage, run_stage
 from pipeline.store import ChunkStore
 from stages import get_stage

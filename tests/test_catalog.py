@@ -1,4 +1,4 @@
-"""Tests for pipeline/catalog.py, the shipped catalog and tools/derive_lvis.py."""
+"""Tests for domain/catalog.py, the shipped catalog and tools/derive_lvis.py."""
 from __future__ import annotations
 
 import sys
@@ -11,7 +11,7 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
-from pipeline.catalog import (  # noqa: E402
+from domain.catalog import (  # noqa: E402
     MATERIAL_TEXTURES, PROMPTS_DIR, SHAPE_TYPES, CatalogError, load_catalog, load_lvis,
 )
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pipeline.config import ConfigError, RunParams, build
-from pipeline.masks import encode_mask
+from domain.masks import encode_mask
 from pipeline.runner import ChunkContext, Reject
 from stages.filter import FilterConfig, FilterStage
 from stages.filter.cleaning import jaw_collision, jaw_footprints, jaw_overlap, owned

@@ -13,14 +13,14 @@ import pyarrow.parquet as pq
 import pytest
 
 import schemas
-from pipeline.catalog import PROMPTS_DIR, load_catalog
+from domain.catalog import PROMPTS_DIR, load_catalog
 from pipeline.config import ConfigError, RunParams, build
-from pipeline.images import ImageDecodeError, encode_png
-from pipeline.masks import decode_mask, encode_mask
+from domain.images import ImageDecodeError, encode_png
+from domain.masks import decode_mask, encode_mask
 from pipeline.runner import run_stage
 from pipeline.store import ChunkStore
 from stages.render import RenderConfig, RenderStage
-from pipeline.images import decode_depth_png, encode_depth_png
+from domain.images import decode_depth_png, encode_depth_png
 from stages.render.depth import DepthParams, depth_map, height_map, part_kind, surface_depth
 from stages.render.procedural import rasterize_object, render_scene
 
@@ -347,7 +347,7 @@ def test_datasets_decodes_depth_as_a_16_bit_image(shards, tmp_path):
 
 
 def test_exports_write_depth_where_there_is_depth(shards, tmp_path):
-    from pipeline.export import export
+    from dataset.export import export
 
     out, depth = shards
     ga = tmp_path / "ga"

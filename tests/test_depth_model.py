@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from pipeline.config import ConfigError, build
-from pipeline.images import decode_depth_png, encode_depth_png
+from domain.images import decode_depth_png, encode_depth_png
 from stages.render import DepthModelParams, RenderConfig
 from stages.render.depth_model import DepthEstimator, relative_to_mm
 from stages.render.hub import content_hash
@@ -116,7 +116,7 @@ def test_render_stage_with_diffusers_and_the_depth_model(tiny_sd, tiny_dpt, tmp_
 
 
 def test_procedural_images_with_the_depth_model(tiny_dpt, tmp_path):
-    from pipeline.catalog import load_catalog
+    from domain.catalog import load_catalog
 
     knife = load_catalog().objects["knife"]
     obj = {"key": "knife", "name": "knife", "phrase": "knife", "attributes": [], "material": None, "color": None,

@@ -31,7 +31,8 @@ def test_cmd_params_and_deps_match_the_stage_declarations():
         assert entry["params"] == [*cls.globals_read, name, *cls.sections_read], name
         deps = set(entry["deps"])
         code = set(CORE_CODE) | set(cls.code) | {"stages/__init__.py", f"stages/{name}" if (ROOT / "stages" / name).is_dir() else f"stages/{name}.py"}
-        assert code <= deps, f"{name}: code deps missing from dvc.yaml: {sorted(code - deps)}"
+        missing = {c for c in code if not any(c == d or c.startswith(f"{d}/") for d in deps)}  # a folder covers its files
+        assert not missing, f"{name}: code deps missing from dvc.yaml: {sorted(missing)}"
         data = {d for d in deps if d.startswith("data/")}
         if name not in ("shard", "evaluate", "report"):
             wanted = {f"data/{s}" for s in ((cls.upstream,) if cls.upstream else ()) + cls.reads}

@@ -17,7 +17,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from pipeline.cli import main
-from pipeline.masks import decode_mask
+from domain.masks import decode_mask
 from stages import ORDER
 
 ROOT = Path(__file__).resolve().parent.parent

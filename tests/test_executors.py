@@ -65,7 +65,7 @@ def test_local_pool_and_ray_write_the_serial_bytes(tmp_path, ray_local):
     evaluation = (tmp_path / "serial" / "data" / "evaluate" / "grasp_eval.json").read_bytes()
     import pyarrow.parquet as pq
 
-    from pipeline.shards import shard_files
+    from dataset.shards import shard_files
 
     per_split = {s: sum(pq.ParquetFile(f).metadata.num_rows for f in shard_files(tmp_path / "serial" / "shards", [s]))
                  for s in ("base", "new")}

@@ -1,6 +1,6 @@
 import numpy as np
 
-from pipeline.masks import decode_mask
+from domain.masks import decode_mask
 from stages.ground import GroundConfig, Segment, ground_objects
 
 

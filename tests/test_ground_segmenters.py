@@ -14,8 +14,8 @@ import pytest
 
 import schemas
 from pipeline.config import RunParams
-from pipeline.images import decode_image
-from pipeline.masks import decode_mask
+from domain.images import decode_image
+from domain.masks import decode_mask
 from pipeline.runner import run_stage
 from pipeline.store import ChunkStore
 from stages.ground import GroundConfig, GroundStage
@@ -51,7 +51,7 @@ def _obj(key, parts):
 @pytest.fixture(scope="module")
 def data(tmp_path_factory):
     """A data dir with dedup + render chunks of three procedural scenes (128 px, no depth)."""
-    from pipeline.catalog import load_catalog
+    from domain.catalog import load_catalog
 
     catalog = load_catalog().objects
     keys = [["knife", "mug"], ["spoon", "fork", "hammer"], ["cup"]]

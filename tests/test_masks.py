@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from pycocotools import mask as coco
 
-from pipeline.masks import bbox_xyxy, decode_mask, encode_mask, mask_area
+from domain.masks import bbox_xyxy, decode_mask, encode_mask, mask_area
 
 
 def test_rle_round_trip_and_area_by_hand():

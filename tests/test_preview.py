@@ -14,9 +14,9 @@ import pyarrow.parquet as pq
 import pytest
 
 import schemas
-from pipeline.images import decode_image, encode_png
-from pipeline.masks import encode_mask
-from pipeline.preview import (JAW, OUTLINE, PALETTE, TINT, choose_ids, contact_sheet, draw_sample, layout,
+from domain.images import decode_image, encode_png
+from domain.masks import encode_mask
+from dataset.preview import (JAW, OUTLINE, PALETTE, TINT, choose_ids, contact_sheet, draw_sample, layout,
                               read_samples, wrap, write_preview, _font)
 
 W, H = 64, 48  # stored image size

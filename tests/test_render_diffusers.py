@@ -15,7 +15,7 @@ import pytest
 import schemas
 from pipeline.config import ConfigError, RunParams, build
 from pipeline.ids import rng_for
-from pipeline.images import decode_image
+from domain.images import decode_image
 from pipeline.runner import Selection, run_stage
 from pipeline.store import ChunkStore
 from stages.render import DiffusersParams, RenderConfig, RenderStage
@@ -208,7 +208,7 @@ def test_a_flagged_image_is_a_reject_and_out_of_memory_names_the_batch_size(tiny
 
 
 def test_procedural_rows_keep_a_null_params(tmp_path):
-    from pipeline.catalog import load_catalog
+    from domain.catalog import load_catalog
 
     knife = load_catalog().objects["knife"]
     obj = {"key": "knife", "name": "knife", "phrase": "knife", "attributes": [], "material": None, "color": None,

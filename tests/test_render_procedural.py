@@ -11,7 +11,7 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
-from pipeline.catalog import PROMPTS_DIR, load_catalog  # noqa: E402
+from domain.catalog import PROMPTS_DIR, load_catalog  # noqa: E402
 from stages.render.procedural import (  # noqa: E402
     REASON_NO_GEOMETRY, REASON_NO_ROOM, REASON_PART_MISMATCH, Rendered, rasterize_object,
     render_scene,

@@ -3,7 +3,7 @@ import re
 import numpy as np
 import pytest
 
-from pipeline.catalog import load_catalog
+from domain.catalog import load_catalog
 from pipeline.config import RunParams
 from pipeline.runner import run_stage
 from stages.scenes import BACKENDS, ScenesConfig, ScenesStage, SceneError, validate_scene

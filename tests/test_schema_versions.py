@@ -13,7 +13,7 @@ import schemas
 from pipeline.cli import main
 from pipeline.config import RunParams
 from pipeline.runner import run_stage
-from pipeline.shards import shard_files, shard_rows
+from dataset.shards import shard_files, shard_rows
 from pipeline.store import ChunkStore
 
 N = schemas.SCHEMA_VERSION

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
-from pipeline.catalog import PROMPTS_DIR, load_catalog
+from domain.catalog import PROMPTS_DIR, load_catalog
 from pipeline.ids import rng_for, sample_id
 from stages.scenes import MAX_OBJECTS, BalanceParams, ScenesConfig, validate_scene
 from stages.scenes.template import TemplateBackend, article, category_partition

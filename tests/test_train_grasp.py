@@ -52,7 +52,7 @@ def _params_with_work(tiny, tag):
 
 
 def test_teacher_grasps_are_clean_positives_on_their_own_part(tiny):
-    from pipeline.export import shard_rows
+    from dataset.export import shard_rows
     from stages.filter import FilterConfig
     from stages.filter.cleaning import jaw_collision, owned
     from stages.filter.torque import torque_surrogate
@@ -113,7 +113,7 @@ def test_a_killed_run_resumes_to_the_uninterrupted_weights(tiny):
 
 def test_evaluation_scores_known_answers(tiny):
     """An oracle (a teacher grasp) always succeeds; the same grasp moved off the image never does."""
-    from pipeline.export import shard_rows
+    from dataset.export import shard_rows
     from stages.filter import FilterConfig
     from stages.grasp.antipodal import AntipodalParams
     from stages.grasp.evaluation import evaluate
@@ -173,7 +173,7 @@ def test_max_images_takes_the_first_images_of_each_split(tiny):
     """``max_images`` caps each split (the stage's bound at scale), not the two together."""
     import pyarrow.parquet as pq
 
-    from pipeline.shards import shard_files
+    from dataset.shards import shard_files
 
     per_split = {s: sum(pq.ParquetFile(f).metadata.num_rows for f in shard_files(tiny / "shards", [s]))
                  for s in ("base", "new")}
@@ -187,7 +187,7 @@ def test_max_images_takes_the_first_images_of_each_split(tiny):
 
 
 def test_tallies_of_a_partition_of_the_rows_merge_to_those_of_all(tiny):
-    from pipeline.export import shard_rows
+    from dataset.export import shard_rows
     from stages.filter import FilterConfig
     from stages.grasp.antipodal import AntipodalParams
     from stages.grasp.evaluation import evaluate, load_methods, summarize, tally
@@ -208,7 +208,7 @@ def test_the_evaluate_stage_spread_over_row_groups_scores_what_eval_grasps_score
     run_evaluation's on the first max_images rows of each split."""
     import pyarrow.parquet as pq
 
-    from pipeline.shards import DATA_DIR, shard_files
+    from dataset.shards import DATA_DIR, shard_files
     from stages.evaluate import RESULT, row_slices, run_evaluation
     from stages.filter import FilterConfig
     from stages.grasp import GraspConfig

@@ -64,7 +64,7 @@ class Encoder:
         from bert_score import BERTScorer
         from transformers.utils import logging as hf_logging
 
-        from pipeline.text_embed import resolve_model
+        from domain.text_embed import resolve_model
 
         hf_logging.disable_progress_bar()
         self.path = resolve_model(config.model)

@@ -30,7 +30,7 @@ import numpy as np
 
 import schemas
 from pipeline.config import require
-from pipeline.masks import decode_mask
+from domain.masks import decode_mask
 from pipeline.chunk import ChunkContext, Reject
 from pipeline.stage import Stage
 from stages.filter.cleaning import jaw_collision, owned

@@ -25,8 +25,8 @@ import numpy as np
 
 import schemas
 from pipeline.config import require
-from pipeline.images import ImageDecodeError, decode_image
-from pipeline.masks import decode_mask
+from domain.images import ImageDecodeError, decode_image
+from domain.masks import decode_mask
 from pipeline.registry import Registry
 from pipeline.chunk import ChunkContext, Reject
 from pipeline.stage import Stage
@@ -178,7 +178,7 @@ def scene_input(row: dict, render: dict | None) -> SceneInput:
     if render is not None:
         image = decode_image(render["image"]["bytes"])
         if render.get("depth") is not None:
-            from pipeline.images import decode_depth_png
+            from domain.images import decode_depth_png
 
             depth = decode_depth_png(render["depth"]["bytes"])
     return SceneInput(row["id"], image, depth, objects)
@@ -192,7 +192,7 @@ class GraspStage(Stage):
     reads = ("render",)
     config_cls = GraspConfig
     schema = schemas.GRASP
-    code = ("stages/__init__.py", "stages/grasp", "stages/filter", "stages/render")
+    code = ("stages/__init__.py", "stages/grasp", "dataset", "stages/filter", "stages/render")
     backends = BACKENDS
 
     def identity(self) -> dict:

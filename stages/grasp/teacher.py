@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pipeline.ids import rng_for
-from pipeline.images import decode_image
+from domain.images import decode_image
 from stages.grasp.antipodal import AntipodalParams, propose
 
 TEACHER_STREAM = "teacher"
@@ -85,7 +85,7 @@ def scene_targets(row: dict, seed: int, antipodal: AntipodalParams, filter_confi
     image = decode_image(row["image"]["bytes"]) if with_image else None
     depth = None
     if with_image and row.get("depth") is not None:
-        from pipeline.images import decode_depth_png
+        from domain.images import decode_depth_png
 
         depth = decode_depth_png(row["depth"]["bytes"])
     return SceneTargets(row["id"], row["split"], image, depth, objects)

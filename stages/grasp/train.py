@@ -110,7 +110,7 @@ class Dataset:
 
 def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter_config, progress=None) -> Dataset:
     """Teacher targets for the base split of ``shards``."""
-    from pipeline.shards import shard_files, shard_rows
+    from dataset.shards import shard_files, shard_rows
 
     shards = Path(shards)
     files = [str(p.relative_to(shards)) for p in shard_files(shards, ("base",))]

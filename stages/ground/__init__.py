@@ -37,8 +37,8 @@ import numpy as np
 
 import schemas
 from pipeline.config import require
-from pipeline.images import ImageDecodeError, decode_depth_png, decode_image
-from pipeline.masks import bbox_xyxy, decode_mask, encode_mask
+from domain.images import ImageDecodeError, decode_depth_png, decode_image
+from domain.masks import bbox_xyxy, decode_mask, encode_mask
 from pipeline.registry import Registry
 from pipeline.chunk import ChunkContext, Reject
 from pipeline.stage import Stage
@@ -257,7 +257,7 @@ class GroundStage(Stage):
         return self.config.backend in self.model_backends or bool(review.enabled and review.clip_model)
 
     def setup(self) -> None:
-        from pipeline.catalog import load_catalog
+        from domain.catalog import load_catalog
         from stages.ground.review import ClipScorer
 
         self.backend = BACKENDS.create(self.config.backend, self.config)

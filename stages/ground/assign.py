@@ -3,7 +3,7 @@
 Pure functions on arrays (no models), so every rule can be checked on hand-made boxes and masks.
 
 Conventions: boxes are XYXY in pixels of the image, ``float``, pixel-edge coordinates (``x1 = last
-column + 1``, as :func:`pipeline.masks.bbox_xyxy`); masks are (H, W) bool arrays. A *score matrix* has
+column + 1``, as :func:`domain.masks.bbox_xyxy`); masks are (H, W) bool arrays. A *score matrix* has
 one row per query (object phrase) and one column per box; ``nan`` marks a box that is no detection of
 that row's phrase.
 

@@ -37,8 +37,8 @@ import numpy as np
 
 import schemas
 from pipeline.config import require
-from pipeline.images import encode_depth_png, encode_png
-from pipeline.masks import encode_mask
+from domain.images import encode_depth_png, encode_png
+from domain.masks import encode_mask
 from pipeline.registry import Registry
 from pipeline.chunk import ChunkContext, Reject
 from pipeline.stage import Stage
@@ -159,7 +159,7 @@ class ProceduralBackend:
     batch_size = 1
 
     def __init__(self, config: RenderConfig):
-        from pipeline.catalog import load_catalog
+        from domain.catalog import load_catalog
 
         self.config = config
         self.catalog = load_catalog()

@@ -49,12 +49,12 @@ from typing import Mapping, Sequence
 import numpy as np
 from scipy import ndimage
 
-from pipeline.catalog import Catalog, CatalogObject
+from domain.catalog import Catalog, CatalogObject
 from pipeline.config import require
 from stages.render.procedural import _raster_local, object_geometry
 
 __all__ = ["DepthParams", "HANDLE_WORDS", "REF_SIZE", "pixel_mm", "part_kind", "surface_depth",
-           "height_map", "depth_map"]  # the PNG codec lives in pipeline/images.py
+           "height_map", "depth_map"]  # the PNG codec lives in domain/images.py
 
 REF_SIZE = 416  # image side (px) at which ``DepthParams.mm_per_px`` holds
 ROUND_SHAPES = frozenset({"ellipse", "ring"})

@@ -47,7 +47,7 @@ from typing import Any, Mapping, Sequence
 import cv2
 import numpy as np
 
-from pipeline.catalog import Catalog, CatalogObject, Material, Surface
+from domain.catalog import Catalog, CatalogObject, Material, Surface
 
 __all__ = ["Rendered", "render_scene", "rasterize_object", "object_geometry",
            "REASON_NO_GEOMETRY", "REASON_PART_MISMATCH", "REASON_NO_ROOM"]

@@ -16,7 +16,7 @@ from typing import Sequence
 import cv2
 import numpy as np
 
-from pipeline.catalog import Catalog, load_catalog
+from domain.catalog import Catalog, load_catalog
 from stages.render.procedural import Rendered, render_scene
 
 _PALETTE = [(230, 25, 75), (60, 180, 75), (255, 225, 25), (0, 130, 200), (245, 130, 48),

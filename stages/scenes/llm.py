@@ -26,7 +26,7 @@ from typing import Any, Protocol
 import numpy as np
 import yaml
 
-from pipeline.catalog import PROMPTS_DIR
+from domain.catalog import PROMPTS_DIR
 from pipeline.config import require
 
 LLM_PROMPTS_DIR = PROMPTS_DIR / "llm"
@@ -163,7 +163,7 @@ class LLMScenes:
     name: str
 
     def __init__(self, name: str, chat: ChatModel, config, prompt: PromptParams | None = None, examples=None):
-        from pipeline.catalog import load_catalog
+        from domain.catalog import load_catalog
         from stages.scenes.template import DEFAULT_TEMPLATES, Templates, TemplateBackend
 
         self.name = name

@@ -42,7 +42,7 @@ from typing import Any
 import jsonschema
 
 import schemas
-from pipeline.catalog import Catalog, load_catalog
+from domain.catalog import Catalog, load_catalog
 from stages.scenes import SceneError, validate_scene
 
 __all__ = ["REASONS", "SCHEMA_PATH", "ReplyLimits", "parse_reply", "reply_errors", "reply_schema"]

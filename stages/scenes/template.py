@@ -31,7 +31,7 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
-from pipeline.catalog import PROMPTS_DIR, Catalog, CatalogObject, load_catalog
+from domain.catalog import PROMPTS_DIR, Catalog, CatalogObject, load_catalog
 
 DEFAULT_TEMPLATES = PROMPTS_DIR / "templates.yaml"
 

@@ -42,10 +42,10 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from pipeline.images import decode_image, encode_jpeg, encode_png
-from pipeline.masks import decode_mask
-from pipeline.shards import shard_rows
-from pipeline.images import decode_depth_png, encode_depth_png
+from domain.images import decode_image, encode_jpeg, encode_png
+from domain.masks import decode_mask
+from dataset.shards import shard_rows
+from domain.images import decode_depth_png, encode_depth_png
 
 FORMATS = ("grasp-anything", "grasp-anything-pp", "jacquard")
 EXPORT_SIZE = 416

@@ -26,8 +26,8 @@ import cv2
 import numpy as np
 import pyarrow.parquet as pq
 
-from pipeline.images import decode_image, encode_png
-from pipeline.masks import decode_mask
+from domain.images import decode_image, encode_png
+from domain.masks import decode_mask
 
 SPLITS = ("base", "new")
 COLUMNS = ["id", "split", "image", "width", "height", "objects", "grasps", "instructions"]
@@ -93,7 +93,7 @@ def shard_files(shards: Path, split: str | None = None) -> list[Path]:
         raise ValueError(f"preview: split must be one of {', '.join(SPLITS)}, got {split!r}")
     if not shards.is_dir():
         raise FileNotFoundError(f"preview: no shard directory {shards} (run the pipeline first: make repro)")
-    from pipeline import shards as shard_layout
+    from dataset import shards as shard_layout
 
     files = shard_layout.shard_files(shards, (split,) if split else SPLITS)
     if not files:
