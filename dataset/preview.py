@@ -186,7 +186,7 @@ def draw_sample(row: dict, tile: int = 320, jaw_px: int = 3) -> np.ndarray:
     return out
 
 
-def _font(size: int):
+def load_font(size: int):
     """DejaVu Sans (shipped with matplotlib) at ``size`` px, else Pillow's default font."""
     from PIL import ImageFont
 
@@ -245,7 +245,7 @@ def contact_sheet(rows: Sequence[dict], tile: int = 320, text_lines: int = 4, fo
         sheet[y:y + cell.shape[0], x:x + cell.shape[1]] = cell
     canvas = Image.fromarray(sheet)
     pen = ImageDraw.Draw(canvas)
-    font = _font(font_size)
+    font = load_font(font_size)
     for i, row in enumerate(rows):
         x, y = lay.origin(i)
         y += tile + 4

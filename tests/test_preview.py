@@ -17,7 +17,7 @@ import schemas
 from domain.images import decode_image, encode_png
 from domain.masks import encode_mask
 from dataset.preview import (JAW, OUTLINE, PALETTE, TINT, choose_ids, contact_sheet, draw_sample, layout,
-                              read_samples, wrap, write_preview, _font)
+                              read_samples, wrap, write_preview, load_font)
 
 W, H = 64, 48  # stored image size
 GREY = 100
@@ -151,7 +151,7 @@ def test_split_and_rerun(shards, tmp_path):
 
 
 def test_instructions_are_wrapped_and_cut_with_an_ellipsis():
-    font = _font(12)
+    font = load_font(12)
     lines = wrap(["Grasp the mug at its handle and then " * 6, "Give me the knife."], font, 120, 3)
     assert len(lines) == 3 and lines[-1].endswith(" \u2026")
     assert all(font.getlength(line) <= 120 for line in lines)
