@@ -1,7 +1,8 @@
 """What the stages compute with, independent of the orchestration: the object catalog and LVIS
 categories (:mod:`domain.catalog`), the image, depth and mask codecs (:mod:`domain.images`,
-:mod:`domain.masks`) and the sentence embeddings that map free text to categories
-(:mod:`domain.text_embed`). Nothing here imports :mod:`pipeline`.
+:mod:`domain.masks`), the sentence embeddings that map free text to categories
+(:mod:`domain.text_embed`) and the grasp-rectangle geometry (closing segments, corners:
+:mod:`domain.grasp_rect`). Nothing here imports :mod:`pipeline` or :mod:`stages`.
 """
 
 

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from pipeline.config import ConfigError, RunParams, build
+from domain.grasp_rect import grasp_corners
 from domain.masks import encode_mask
 from pipeline.runner import ChunkContext, Reject
 from stages.filter import FilterConfig, FilterStage
 from stages.filter.cleaning import jaw_collision, jaw_footprints, jaw_overlap, owned
-from stages.filter.torque import grasp_corners
 
 H = W = 96
 EMPTY = np.zeros((H, W), bool)

@@ -31,10 +31,11 @@ import numpy as np
 import schemas
 from pipeline.config import require
 from domain.masks import decode_mask
+from domain.grasp_rect import grasp_corners
 from pipeline.chunk import ChunkContext, Reject
 from pipeline.stage import Stage
 from stages.filter.cleaning import jaw_collision, owned
-from stages.filter.torque import grasp_corners, torque_surrogate, torque_surrogate_reference
+from stages.filter.torque import torque_surrogate, torque_surrogate_reference
 
 __all__ = ["torque_surrogate", "torque_surrogate_reference", "grasp_corners", "FilterConfig", "FilterStage",
            "NEGATIVE_REASONS", "score_grasps"]

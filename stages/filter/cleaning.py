@@ -10,8 +10,8 @@ them (the filter stage applies them in this order to T~-positive grasps, see ``n
 * **jaw collision** (:func:`jaw_collision`): neither jaw may land on an object, the grasp's own object
   included (a grasp across a wallet's clasp whose jaws come down on the wallet body).
 
-Conventions (those of :mod:`stages.filter.torque` and ``schemas/README.md``, Grasp)
-----------------------------------------------------------------------------------
+Conventions (those of :mod:`domain.grasp_rect` and ``schemas/README.md``, Grasp)
+--------------------------------------------------------------------------------
 * Points are pixel coordinates ``(x, y)``, ``x`` = column, ``y`` = row, in pixels of the stored image.
   Pixel ``(row, col)`` is the unit square centred on the point ``(col, row)``: a point ``(x, y)`` lies on
   pixel ``(floor(y + 0.5), floor(x + 0.5))``. A point outside the image lies on no mask.
@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from stages.filter.torque import closing_segments
+from domain.grasp_rect import closing_segments
 
 __all__ = ["SAMPLE_SPACING", "jaw_footprints", "jaw_overlap", "jaw_collision", "owned", "on_mask"]
 
@@ -96,10 +96,10 @@ def jaw_footprints(grasps, thickness: float) -> np.ndarray:
     -------
     np.ndarray, float64, shape (N, 2, 4, 2)
         ``[n, j, k]`` = corner ``k`` ``(x, y)`` of jaw ``j`` of grasp ``n``. Jaw 0 is on the ``p1 = c - (w/2) u``
-        side, jaw 1 on the ``p2 = c + (w/2) u`` side (:func:`stages.filter.torque.closing_segments`). With
+        side, jaw 1 on the ``p2 = c + (w/2) u`` side (:func:`domain.grasp_rect.closing_segments`). With
         ``[a, b]`` the jaw's range along ``u`` (``[-(w/2 + thickness), -w/2]`` for jaw 0,
         ``[w/2, w/2 + thickness]`` for jaw 1), the corners are, in the order of
-        :func:`stages.filter.torque.grasp_corners`: 0 ``c + a u - (h/2) v``, 1 ``c + b u - (h/2) v``,
+        :func:`domain.grasp_rect.grasp_corners`: 0 ``c + a u - (h/2) v``, 1 ``c + b u - (h/2) v``,
         2 ``c + b u + (h/2) v``, 3 ``c + a u + (h/2) v`` (a closed polygon 0-1-2-3). So jaw 0's corners 1, 2 are
         grasp corners 0, 3 and jaw 1's corners 0, 3 are grasp corners 1, 2 (its inner faces).
     """

@@ -23,7 +23,7 @@ import cv2
 import numpy as np
 from scipy import ndimage
 
-from stages.filter.torque import grasp_corners
+from domain.grasp_rect import grasp_corners
 
 
 def draw_grasp_maps(rects: np.ndarray, size: int, width_scale: float, region: float = 1.0 / 3.0):

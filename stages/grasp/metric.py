@@ -14,7 +14,7 @@ Conventions
 A grasp is a row ``(cx, cy, w, h, theta)`` in the project convention (``schemas/README.md``): centre in
 pixels (``cx`` = column, ``cy`` = row), opening width ``w`` [px] along the closing direction
 ``(cos theta, sin theta)`` in (x, y), jaw size ``h`` [px] across it, ``theta`` in **degrees** (positive
-turns +x toward +y). The rectangle is the polygon of :func:`stages.filter.torque.grasp_corners`; a
+turns +x toward +y). The rectangle is the polygon of :func:`domain.grasp_rect.grasp_corners`; a
 rectangle with ``w == 0`` or ``h == 0`` has no area and overlaps nothing (IoU 0).
 
 Public API: :func:`rect_iou`, :func:`angle_difference`, :func:`grasp_success`, :func:`harmonic_mean`.
@@ -27,7 +27,7 @@ import math
 import numpy as np
 import shapely
 
-from stages.filter.torque import grasp_corners
+from domain.grasp_rect import grasp_corners
 
 IOU_THRESHOLD = 0.25
 ANGLE_THRESHOLD_DEG = 30.0
@@ -81,7 +81,7 @@ def rect_iou(a, b) -> float:
     -------
     float
         ``area(A & B) / area(A | B)`` in [0, 1], areas in square pixels, of the rotated rectangles
-        with the corners of :func:`stages.filter.torque.grasp_corners`. 0 when neither has area.
+        with the corners of :func:`domain.grasp_rect.grasp_corners`. 0 when neither has area.
         Symmetric; unchanged by ``theta += 180``.
 
     Raises
