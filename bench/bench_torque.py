@@ -42,7 +42,10 @@ if ROOT not in sys.path:
 
 import cv2  # noqa: E402
 
-from stages.filter import torque as T  # noqa: E402
+from domain.grasp_rect import closing_segments  # noqa: E402
+from stages.filter.torque import torque_surrogate, torque_surrogate_reference  # noqa: E402
+from stages.filter.torque.hull import hull_of_mask  # noqa: E402
+from stages.filter.torque.kernels import torque_hull  # noqa: E402
 
 SIZE = 416
 
@@ -220,15 +223,15 @@ def main(argv=None) -> int:
     for name, mask in masks:
         g = make_grasps(mask, args.grasps, rng)
         # hull (vectorised path: row extremes + shapely hull + per-mask tables)
-        t_hull = best_time(lambda: T._hull_of_mask(mask), args.repeat)
-        hull = T._hull_of_mask(mask)
-        p1, p2 = T.closing_segments(g)
-        amb = T._torque_hull(hull, p1, p2, exact=False)[1]
+        t_hull = best_time(lambda: hull_of_mask(mask), args.repeat)
+        hull = hull_of_mask(mask)
+        p1, p2 = closing_segments(g)
+        amb = torque_hull(hull, p1, p2, exact=False)[1]
         # side by side, same run
-        t_ref = best_time(lambda: T.torque_surrogate_reference(mask, g), args.ref_repeat)
-        t_vec = best_time(lambda: T.torque_surrogate(mask, g), args.repeat)
-        ref = T.torque_surrogate_reference(mask, g)
-        vec = T.torque_surrogate(mask, g)
+        t_ref = best_time(lambda: torque_surrogate_reference(mask, g), args.ref_repeat)
+        t_vec = best_time(lambda: torque_surrogate(mask, g), args.repeat)
+        ref = torque_surrogate_reference(mask, g)
+        vec = torque_surrogate(mask, g)
         d = np.abs(ref - vec)
         rel = d / np.maximum(np.abs(ref), 1e-300)
         rel[d == 0] = 0.0
@@ -239,13 +242,13 @@ def main(argv=None) -> int:
             sample = g[: args.per_grasp_sample]
             t0 = time.perf_counter()
             for row in sample:
-                T.torque_surrogate_reference(mask, row[None, :])
+                torque_surrogate_reference(mask, row[None, :])
             pg_t += time.perf_counter() - t0
             pg_n += len(sample)
         if args.batch:
             calls = [g[i : i + args.batch] for i in range(0, min(len(g), 50 * args.batch), args.batch)]
-            b_ref += best_time(lambda: [T.torque_surrogate_reference(mask, c) for c in calls], args.ref_repeat)
-            b_vec += best_time(lambda: [T.torque_surrogate(mask, c) for c in calls], args.repeat)
+            b_ref += best_time(lambda: [torque_surrogate_reference(mask, c) for c in calls], args.ref_repeat)
+            b_vec += best_time(lambda: [torque_surrogate(mask, c) for c in calls], args.repeat)
             b_n += sum(len(c) for c in calls)
         n = g.shape[0]
         tot_ref += t_ref
@@ -289,16 +292,16 @@ def bench_parts(args, rng: np.random.Generator) -> bool:
     for name, mask in parts:
         sets = [part_grasps(mask, n, rng) for _ in range(k)]
         same = all(
-            np.array_equal(T.torque_surrogate(mask, g), T.torque_surrogate_reference(mask, g)) for g in sets
+            np.array_equal(torque_surrogate(mask, g), torque_surrogate_reference(mask, g)) for g in sets
         )
         identical &= same
-        tr = best_time(lambda: [T.torque_surrogate_reference(mask, g) for g in sets], args.ref_repeat)
-        tv = best_time(lambda: [T.torque_surrogate(mask, g) for g in sets], args.repeat)
-        pos = float(np.mean([(T.torque_surrogate(mask, g) > 0).mean() for g in sets]))
+        tr = best_time(lambda: [torque_surrogate_reference(mask, g) for g in sets], args.ref_repeat)
+        tv = best_time(lambda: [torque_surrogate(mask, g) for g in sets], args.repeat)
+        pos = float(np.mean([(torque_surrogate(mask, g) > 0).mean() for g in sets]))
         t_ref += tr
         t_vec += tv
         calls += k
-        print(f"{name:16s} {int(mask.sum()):6d} {T._hull_of_mask(mask).n_edges:4d} {tr / k * 1e6:12.1f} "
+        print(f"{name:16s} {int(mask.sum()):6d} {hull_of_mask(mask).n_edges:4d} {tr / k * 1e6:12.1f} "
               f"{tv / k * 1e6:12.1f} {tr / tv:7.1f} {pos:5.2f} {str(same):>9s}")
     print(f"parts, calls of {n} grasps: reference {t_ref / calls * 1e6:,.0f} us/call "
           f"({calls * n / t_ref:,.0f} grasps/s)   vectorised {t_vec / calls * 1e6:,.0f} us/call "

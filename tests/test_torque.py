@@ -1,4 +1,4 @@
-"""Torque surrogate T~ = q / R (stages/filter/torque.py): hand-worked values, tie rules at vertices,
+"""Torque surrogate T~ = q / R (stages/filter/torque/): hand-worked values, tie rules at vertices,
 vectorised == per-grasp shapely reference, hull/distance exactness against shapely, input errors.
 
 Geometry reminders: points are (x = column, y = row) pixel coordinates; a mask with rows r0..r1 and
@@ -16,13 +16,15 @@ import pytest
 import shapely
 from shapely.geometry import LineString, MultiPoint, Point, Polygon
 
-from stages.filter import torque as T
-from stages.filter.torque import (
-    closing_segments,
-    grasp_corners,
-    torque_surrogate,
-    torque_surrogate_reference,
-)
+from domain.grasp_rect import closing_segments, grasp_corners
+from stages.filter.torque import candidates, torque_surrogate, torque_surrogate_reference
+from stages.filter.torque.angles import ANGLE_BINS, AngleTable, LUT_LO, LUT_SCALE
+from stages.filter.torque.candidates import candidate_hull, candidate_points, prune_chains, ROW_WINDOW
+from stages.filter.torque.constants import CONTACT_TOL, INNER_OFFSET
+from stages.filter.torque.geos import centroid_R, geos_point_segment_distance
+from stages.filter.torque.hull import Hull, hull_of_mask
+from stages.filter.torque.kernels import DENSE_WORK, hull_block, hull_block_dense, torque_hull
+from stages.filter.torque.reference import reference_one, reference_q
 
 EPS = 1e-5
 
@@ -55,7 +57,7 @@ RECT = rect_mask(10, 30, 10, 20)  # hull x 10..30, y 10..20, centroid (20, 15)
 
 
 def test_rectangle_hull_ring_and_centroid_as_documented():
-    h = T._hull_of_mask(RECT)
+    h = hull_of_mask(RECT)
     assert h.ring.tolist() == [[10, 10], [10, 20], [30, 20], [30, 10], [10, 10]]
     assert (h.cx, h.cy) == (20.0, 15.0)
     assert h.sgn == -1.0  # clockwise in a y-up frame (shapely: is_ccw False)
@@ -124,7 +126,7 @@ def test_disc_grasps_through_the_centre_hit_the_hull_nearly_perpendicularly():
     # distance over the edges and R_max the largest vertex distance from O (the polygonal hull of a
     # digital disc, r = 100: about 0.998).
     m = disc_mask(200, 200, 100)
-    h = T._hull_of_mask(m)
+    h = hull_of_mask(m)
     assert (h.cx, h.cy) == pytest.approx((200.0, 200.0), abs=1e-9)
     r_in = float(np.min(h.nix * h.cx + h.niy * h.cy - h.c0))
     r_max = float(np.max(np.hypot(h.ax - h.cx, h.ay - h.cy)))
@@ -144,7 +146,7 @@ DIAMOND = np.abs(np.arange(41)[None, :] - 20) + np.abs(np.arange(41)[:, None] - 
 
 
 def test_diamond_ring():
-    h = T._hull_of_mask(DIAMOND)
+    h = hull_of_mask(DIAMOND)
     assert h.ring.tolist() == [[20, 15], [15, 20], [20, 25], [25, 20], [20, 15]]
 
 
@@ -192,10 +194,10 @@ def test_segment_through_a_lattice_vertex_follows_geos():
     for row, (c0, c1) in enumerate([(5, 8), (4, 8), (4, 7), (3, 6), (2, 5)]):
         m[row, c0 : c1 + 1] = True
     g = np.array([[3.0, 3.0, 78.0, 5.0, -45.0], [3.0, 3.0, 10.0, 5.0, -45.0]])
-    h = T._hull_of_mask(m)
+    h = hull_of_mask(m)
     assert [2.0, 4.0] in h.ring.tolist()
     p1, p2 = closing_segments(g)
-    assert T._torque_hull(h, p1, p2, exact=False)[1].all()
+    assert torque_hull(h, p1, p2, exact=False)[1].all()
     both(m, g)
 
 
@@ -220,7 +222,7 @@ def test_integer_grasps_on_vertices_and_edges_agree_with_the_reference():
     import cv2
 
     cv2.fillPoly(m.view(np.uint8), [pts.astype(np.int32)], 1)
-    h = T._hull_of_mask(m)
+    h = hull_of_mask(m)
     v = h.ring[:-1]
     i, j = rng.integers(0, len(v), (2, 600))
     a, b = v[i], v[j]
@@ -290,7 +292,7 @@ def test_vectorised_equals_reference_on_random_masks():
         if m.sum() < 3:
             continue
         try:
-            h = T._hull_of_mask(m)
+            h = hull_of_mask(m)
         except ValueError:
             continue
         g = _random_grasps(rng, m, 700)
@@ -300,10 +302,10 @@ def test_vectorised_equals_reference_on_random_masks():
         assert np.array_equal(vec > 0, ref > 0)
         # the numpy path alone (no fallback) is exact on every row it does not flag
         p1, p2 = closing_segments(g)
-        raw, amb = T._torque_hull(h, p1, p2, exact=False, kernel=T._hull_block)
+        raw, amb = torque_hull(h, p1, p2, exact=False, kernel=hull_block)
         assert np.all(np.abs(raw - ref)[~amb] <= 1e-9 * np.maximum(1.0, np.abs(ref[~amb])))
         # and so is the independent dense O(N x E) kernel
-        dense, amb_d = T._torque_hull(h, p1, p2, exact=False, kernel=T._hull_block_dense)
+        dense, amb_d = torque_hull(h, p1, p2, exact=False, kernel=hull_block_dense)
         assert np.all(np.abs(dense - ref)[~amb_d] <= 1e-9 * np.maximum(1.0, np.abs(ref[~amb_d])))
         float_rows = np.ones(len(g), bool)
         float_rows[len(g) // 4 + len(g) // 8 : len(g) // 4 + len(g) // 4] = False  # the integer grasps
@@ -352,9 +354,9 @@ def test_pruned_candidates_give_exactly_shapelys_hull_of_all_pixels():
         full = MultiPoint(pts).convex_hull
         if full.geom_type != "Polygon":
             continue
-        cand = T._candidate_points(m)
+        cand = candidate_points(m)
         assert len(cand) <= len(pts)
-        h = T._hull_of_mask(m)
+        h = hull_of_mask(m)
         assert np.array_equal(h.ring, np.asarray(full.exterior.coords))
         assert (h.cx, h.cy) == (full.centroid.x, full.centroid.y)
 
@@ -369,15 +371,15 @@ def test_geos_point_segment_distance_is_bit_identical_to_shapely():
     b[20:40] = np.round(b[20:40])
     a[20:40] = np.round(a[20:40])
     p[20:40] = np.round(p[20:40])
-    got = T._geos_point_segment_distance(p[:, 0], p[:, 1], a[:, 0], a[:, 1], b[:, 0], b[:, 1])
+    got = geos_point_segment_distance(p[:, 0], p[:, 1], a[:, 0], a[:, 1], b[:, 0], b[:, 1])
     want = np.array([Point(p[i]).distance(LineString([a[i], b[i]])) for i in range(n)])
     assert np.array_equal(got, want)
     # R: the centroid-to-closing-segment distance used by T~
-    h = T._hull_of_mask(RECT)
+    h = hull_of_mask(RECT)
     g = np.column_stack([rng.uniform(0, 40, (n, 3)), np.ones(n), rng.uniform(-180, 180, n)])
     g[:10, 2] = 0
     p1, p2 = closing_segments(g)
-    r = T._centroid_R(h, p1, p2)
+    r = centroid_R(h, p1, p2)
     c = h.polygon.centroid
     want = np.array([c.distance(LineString([p1[i], p2[i]])) + EPS for i in range(n)])
     assert np.array_equal(r, want)
@@ -390,7 +392,7 @@ def test_angle_table_matches_searchsorted():
         om = om - om[0] + rng.uniform(-np.pi, np.pi)
         if np.any(np.diff(om) < 1e-7):
             continue
-        tab = T._AngleTable(om)
+        tab = AngleTable(om)
         near = [om, np.nextafter(om, -10), np.nextafter(om, 10)]
         phi = np.concatenate([rng.uniform(-2, 2, 2000) * np.pi, *near])
         phi = phi[np.abs(phi) <= 2 * np.pi]
@@ -402,7 +404,7 @@ def test_sliver_hull_uses_the_exact_fallback():
     # and no inner parallel polygon exists.  The kernel must flag what it cannot decide and agree with
     # the reference routine on this hull.
     poly = Polygon([(0, 0), (0, 5e-4), (100, 5e-4), (100, 0)]).convex_hull
-    h = T._Hull(poly)
+    h = Hull(poly)
     long_edges = h.elen > 1
     assert h.conflict[long_edges].all() and not h.inner_ok
     rng = np.random.default_rng(1)
@@ -411,14 +413,14 @@ def test_sliver_hull_uses_the_exact_fallback():
     g = np.column_stack([g, np.ones(n), rng.uniform(-180, 180, n)])
     g[:100, 4] = rng.uniform(80, 100, 100)
     p1, p2 = closing_segments(g)
-    got, amb = T._torque_hull(h, p1, p2)
+    got, amb = torque_hull(h, p1, p2)
     ring = list(poly.exterior.coords)
     edges = [LineString([ring[i], ring[i + 1]]) for i in range(len(ring) - 1)]
     c = poly.centroid
-    want = np.array([T._reference_one(poly, edges, c, tuple(p1[i]), tuple(p2[i])) for i in range(n)])
+    want = np.array([reference_one(poly, edges, c, tuple(p1[i]), tuple(p2[i])) for i in range(n)])
     np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-6)
     # lattice hulls in images of this size never have such conflicts (minimum gap 1 / longest edge)
-    assert not T._hull_of_mask(disc_mask(200, 200, 150))._conflicts(force=True).any()
+    assert not hull_of_mask(disc_mask(200, 200, 150)).find_conflicts(force=True).any()
 
 
 # --------------------------------------------------------------------------------------------------- #
@@ -555,7 +557,7 @@ def _candidates_full_frame(m):
     pts = np.stack([np.concatenate([left, -right]), np.concatenate([rows, rows])]).astype(np.int64)
     fixed = np.zeros(2 * n, bool)
     fixed[[0, n - 1, n, 2 * n - 1]] = True
-    pts = T._prune_chains(pts, fixed)
+    pts = prune_chains(pts, fixed)
     return np.column_stack([np.abs(pts[0]), pts[1]]).astype(float)
 
 
@@ -580,8 +582,8 @@ def _crop_test_masks(rng):
         elif kind == 4:  # one row / one column
             m[int(rng.integers(0, h)), int(rng.integers(0, w)) :] = True
             m[:, int(rng.integers(0, w))] |= rng.random(h) < 0.5
-        else:  # tall, thin and slanted, taller than T._ROW_WINDOW
-            h2 = T._ROW_WINDOW + int(rng.integers(1, 80))
+        else:  # tall, thin and slanted, taller than ROW_WINDOW
+            h2 = ROW_WINDOW + int(rng.integers(1, 80))
             m = np.zeros((h2, w), bool)
             cols = np.clip((np.arange(h2) * rng.uniform(0, 0.5)).astype(int), 0, w - 1)
             m[np.arange(h2), cols] = True
@@ -593,13 +595,13 @@ def test_crop_candidates_equal_the_full_frame_ones_and_give_shapelys_hull():
     hulls = 0
     for m in _crop_test_masks(rng):
         for view in (m, np.asfortranarray(m), m[:, ::-1].copy()[:, ::-1]):
-            cand = T._candidate_points(view)
+            cand = candidate_points(view)
             assert np.array_equal(cand, _candidates_full_frame(m))
         pts = np.argwhere(m)[:, ::-1].astype(float)
         if len(pts) < 3 or MultiPoint(pts).convex_hull.geom_type != "Polygon":
             continue
         full = MultiPoint(pts).convex_hull
-        h = T._hull_of_mask(m)
+        h = hull_of_mask(m)
         assert np.array_equal(h.ring, np.asarray(full.exterior.coords))
         assert (h.cx, h.cy) == (full.centroid.x, full.centroid.y)
         hulls += 1
@@ -614,29 +616,29 @@ def test_linestring_hull_equals_the_multipoint_hull():
         mp = MultiPoint(pts).convex_hull
         if mp.geom_type != "Polygon":
             with pytest.raises(ValueError, match="degenerate"):
-                T._candidate_hull(pts)
+                candidate_hull(pts)
             continue
-        ls = T._candidate_hull(pts)
+        ls = candidate_hull(pts)
         assert np.array_equal(np.asarray(ls.exterior.coords), np.asarray(mp.exterior.coords))
         assert (ls.centroid.x, ls.centroid.y) == (mp.centroid.x, mp.centroid.y)
 
 
 def test_pruning_stops_early_only_with_extra_points():
-    # with _PRUNE_MIN = 0 the pruning runs to the convex envelope; stopping early keeps a superset
+    # with PRUNE_MIN = 0 the pruning runs to the convex envelope; stopping early keeps a superset
     rng = np.random.default_rng(14)
     for m in list(_crop_test_masks(rng))[:60]:
-        cand = T._candidate_points(m)
-        old = T._PRUNE_MIN
+        cand = candidate_points(m)
+        old = candidates.PRUNE_MIN
         try:
-            T._PRUNE_MIN = 0
-            tight = T._candidate_points(m)
+            candidates.PRUNE_MIN = 0
+            tight = candidate_points(m)
         finally:
-            T._PRUNE_MIN = old
+            candidates.PRUNE_MIN = old
         assert {tuple(p) for p in tight} <= {tuple(p) for p in cand}
 
 
 def test_per_hull_tables_are_built_on_first_use():
-    h = T._hull_of_mask(disc_mask(60, 60, 25, (128, 128)))
+    h = hull_of_mask(disc_mask(60, 60, 25, (128, 128)))
     assert "dirs" not in h.__dict__ and "nix" not in h.__dict__
     assert not h.conflict.any()  # attribute access builds the tables
     assert "dirs" in h.__dict__ and "nb_nx" in h.__dict__
@@ -645,7 +647,7 @@ def test_per_hull_tables_are_built_on_first_use():
 
 def test_angle_table_near_bin_edges_matches_searchsorted():
     rng = np.random.default_rng(15)
-    edges = T._LUT_LO + np.arange(T._ANGLE_BINS + 1) / T._LUT_SCALE
+    edges = LUT_LO + np.arange(ANGLE_BINS + 1) / LUT_SCALE
     offsets = np.array([-2e-9, -1e-9, -5e-10, -1e-12, -1e-15, 0.0, 1e-15, 1e-12, 5e-10, 1e-9, 2e-9])
     grid = (edges[(edges > -2 * np.pi + 1e-8) & (edges < 2 * np.pi - 1e-8)][:, None] + offsets).ravel()
     tested = 0
@@ -658,7 +660,7 @@ def test_angle_table_near_bin_edges_matches_searchsorted():
         om = np.sort(om)
         if np.any(np.diff(om) < 1e-7) or om[-1] - om[0] >= 2 * np.pi or not -np.pi <= om[0] <= np.pi:
             continue
-        tab = T._AngleTable(om)
+        tab = AngleTable(om)
         near = np.concatenate([om + d for d in offsets] + [om + 2 * np.pi * k for k in (-1, 1)])
         phi = np.concatenate([grid, near, rng.uniform(-2 * np.pi, 2 * np.pi, 500)])
         phi = phi[np.abs(phi) <= 2 * np.pi]
@@ -673,7 +675,7 @@ def test_far_inside_is_conservative():
     for k in range(12):
         m = _random_mask(rng, (160, 180)) if k % 3 else disc_mask(90, 80, 3 + 10 * k, (160, 180))
         try:
-            h = T._hull_of_mask(m)
+            h = hull_of_mask(m)
         except ValueError:
             continue
         x0, y0 = h.rx.min(), h.ry.min()
@@ -682,9 +684,9 @@ def test_far_inside_is_conservative():
         px = np.concatenate([rng.uniform(x0 - 2, x1 + 2, 4000), np.repeat(h.ax, 8) + jitter[0]])
         py = np.concatenate([rng.uniform(y0 - 2, y1 + 2, 4000), np.repeat(h.ay, 8) + jitter[1]])
         far = h.far_inside(px, py)
-        d = T._geos_point_segment_distance(px[:, None], py[:, None], h.ax, h.ay, h.bx, h.by).min(axis=1)
+        d = geos_point_segment_distance(px[:, None], py[:, None], h.ax, h.ay, h.bx, h.by).min(axis=1)
         inside = shapely.contains_xy(h.polygon, px, py)
-        assert np.all(inside[far]) and np.all(d[far] > T._INNER_OFFSET - 1e-9)
+        assert np.all(inside[far]) and np.all(d[far] > INNER_OFFSET - 1e-9)
         deep = inside & (d > 1.5)
         if h.inner_ok and deep.sum() > 20:  # and it decides most points well inside
             assert far[deep].mean() > 0.8
@@ -757,9 +759,9 @@ def test_small_batches_take_the_dense_kernel_and_equal_the_reference_bit_for_bit
     rng = np.random.default_rng(17)
     calls = 0
     for m in _part_masks():
-        h = T._hull_of_mask(m)
+        h = hull_of_mask(m)
         for n in (1, 2, 6, 6, 6, 20):
-            assert n * h.n_edges <= T._DENSE_WORK  # the dense kernel's regime
+            assert n * h.n_edges <= DENSE_WORK  # the dense kernel's regime
             for g in (_part_grasps(rng, m, n), _random_grasps(rng, m, n), _degenerate_grasps(rng, h, n)):
                 assert np.array_equal(torque_surrogate(m, g), torque_surrogate_reference(m, g))
                 calls += 1
@@ -769,13 +771,13 @@ def test_small_batches_take_the_dense_kernel_and_equal_the_reference_bit_for_bit
 def test_both_kernels_equal_the_reference_on_small_and_large_batches():
     rng = np.random.default_rng(18)
     for m in _part_masks()[:4] + [RECT, DIAMOND]:
-        h = T._hull_of_mask(m)
+        h = hull_of_mask(m)
         g = np.vstack([_random_grasps(rng, m, 150), _degenerate_grasps(rng, h, 100)])
         ref = torque_surrogate_reference(m, g)
         p1, p2 = closing_segments(g)
-        for kernel in (T._hull_block, T._hull_block_dense):
+        for kernel in (hull_block, hull_block_dense):
             for sl in (slice(0, 3), slice(0, 40), slice(None)):
-                got = T._torque_hull(T._hull_of_mask(m), p1[sl], p2[sl], kernel=kernel)[0]
+                got = torque_hull(hull_of_mask(m), p1[sl], p2[sl], kernel=kernel)[0]
                 assert np.array_equal(got, ref[sl])
 
 
@@ -787,11 +789,11 @@ def test_segments_inside_the_inner_polygon_take_the_early_exit():
     a = rng.uniform(0, 2 * np.pi, n)
     g = np.column_stack([200 + r * np.cos(a), 200 + r * np.sin(a), rng.uniform(0, 30, n), np.full(n, 5.0),
                          rng.uniform(-180, 180, n)])
-    h = T._hull_of_mask(m)
+    h = hull_of_mask(m)
     p1, p2 = closing_segments(g)
     far = h.far_inside(p1[:, 0], p1[:, 1]) & h.far_inside(p2[:, 0], p2[:, 1])
     assert far.mean() > 0.9
-    q, _, amb = T._hull_block(h, p1, p2)
+    q, _, amb = hull_block(h, p1, p2)
     assert np.all(q[far] == -1.0) and not amb[far].any()
     assert np.array_equal(torque_surrogate(m, g), torque_surrogate_reference(m, g))
 
@@ -806,22 +808,22 @@ def test_reference_q_for_few_and_many_rows_equals_the_loop():
     cv2.fillPoly(m, [np.array([[12, 8], [40, 11], [52, 30], [33, 50], [9, 37]], np.int32)], 1)
     m = m.astype(bool)
     for mask in (m, RECT, DIAMOND):
-        h = T._hull_of_mask(mask)
+        h = hull_of_mask(mask)
         g = np.vstack([_degenerate_grasps(rng, h, 120), _random_grasps(rng, mask, 60)])
         p1, p2 = closing_segments(g)
         ring = list(h.polygon.exterior.coords)
         edges = [LineString([ring[i], ring[i + 1]]) for i in range(len(ring) - 1)]
         c = h.polygon.centroid
-        want = np.array([T._reference_one(h.polygon, edges, c, tuple(p1[i]), tuple(p2[i])) for i in range(len(g))])
-        r = T._centroid_R(h, p1, p2)
-        assert np.array_equal(T._reference_q(h, p1, p2) / r, want)
+        want = np.array([reference_one(h.polygon, edges, c, tuple(p1[i]), tuple(p2[i])) for i in range(len(g))])
+        r = centroid_R(h, p1, p2)
+        assert np.array_equal(reference_q(h, p1, p2) / r, want)
         for i in range(0, len(g), 7):
-            assert np.array_equal(T._reference_q(h, p1[i : i + 2], p2[i : i + 2]) / r[i : i + 2], want[i : i + 2])
+            assert np.array_equal(reference_q(h, p1[i : i + 2], p2[i : i + 2]) / r[i : i + 2], want[i : i + 2])
 
 
 def test_clipped_contacts_scalar_and_vector_paths_agree():
     # ends on hull edges near vertices: few near points take the Python-float path, many the numpy path
-    h = T._hull_of_mask(disc_mask(60, 60, 40, (128, 128)))
+    h = hull_of_mask(disc_mask(60, 60, 40, (128, 128)))
     h.prepare()
     rng = np.random.default_rng(21)
     k = rng.integers(0, h.n_edges, 400)
@@ -833,6 +835,6 @@ def test_clipped_contacts_scalar_and_vector_paths_agree():
         e_one, a_one = h.contacts_clipped(px[i : i + 5], py[i : i + 5], k[i : i + 5])
         assert np.array_equal(e_one, e_all[i : i + 5]) and np.array_equal(a_one, a_all[i : i + 5])
     # and both match the brute-force first edge in ring order within 1e-3 px
-    d = T._geos_point_segment_distance(px[:, None], py[:, None], h.ax, h.ay, h.bx, h.by)
-    first = np.where((d < T.CONTACT_TOL).any(axis=1), (d < T.CONTACT_TOL).argmax(axis=1), -1)
+    d = geos_point_segment_distance(px[:, None], py[:, None], h.ax, h.ay, h.bx, h.by)
+    first = np.where((d < CONTACT_TOL).any(axis=1), (d < CONTACT_TOL).argmax(axis=1), -1)
     assert np.array_equal(e_all[~a_all], first[~a_all])
