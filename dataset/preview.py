@@ -136,7 +136,9 @@ def jaw_segments(grasp: dict, scale: float = 1.0) -> tuple[np.ndarray, np.ndarra
     (x, y) pixels times ``scale``: two (2, 2) arrays, the jaw at ``p1 = c - (w/2) u`` and the one at
     ``p2 = c + (w/2) u`` (each from ``-h/2 v`` to ``+h/2 v`` about its centre), and the (2, 2) opening
     ``p1 -> p2``, with ``u = (cos theta, sin theta)`` the closing direction and ``v = (-sin theta, cos
-    theta)``. These are the short sides of ``domain.grasp_rect.grasp_corners``' rectangle: corners 0-3 and 1-2."""
+    theta)``. These are the short sides of ``domain.grasp_rect.grasp_corners``' rectangle: corners 0-3 and 1-2.
+    (The same arithmetic, but with ``math.cos`` / ``math.sin``, which can differ from ``np.cos`` / ``np.sin``
+    by an ulp on AVX-512 machines, so ``grasp_corners`` is not guaranteed to give the same bits here.)"""
     t = math.radians(grasp["theta"])
     u = np.array([math.cos(t), math.sin(t)])
     v = np.array([-math.sin(t), math.cos(t)])

@@ -1,9 +1,8 @@
 """Grasp-rectangle geometry: closing segments and corner points of grasps ``(cx, cy, w, h, theta)``.
 
-The one place that turns a grasp row into points; the torque surrogate (:mod:`stages.filter.torque`),
-the cleaning checks (:mod:`stages.filter.cleaning`), the grasp-map encoder (:mod:`stages.grasp.decode`)
-and the rectangle metric (:mod:`stages.grasp.metric`) all use it, so that every one of them sees
-bit-identical points.
+The grasp -> points conversion that the torque surrogate (:mod:`stages.filter.torque`), the ownership
+check (:mod:`stages.filter.cleaning`), the grasp-map encoder (:mod:`stages.grasp.decode`) and the
+rectangle metric (:mod:`stages.grasp.metric`) share, so that all of them see bit-identical points.
 
 Public API: :func:`closing_segments` (the grasp -> segment conversion), :func:`grasp_corners` (the
 rectangle's corners), :func:`as_grasps` (the input check they apply) and

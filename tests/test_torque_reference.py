@@ -211,7 +211,7 @@ def test_integer_grasps_on_vertices_and_edges_agree_with_the_reference():
 # the fallback: reference_q for many rows
 # --------------------------------------------------------------------------------------------------- #
 def test_reference_q_for_few_and_many_rows_equals_the_loop():
-    # _reference_q (the fallback) must give the loop's q for single rows (the scalar distance path),
+    # reference_q (the fallback) must give the loop's q for single rows (the scalar distance path),
     # for batches (the numpy path), and on GEOS's multi-part results at lattice vertices
     import cv2
 

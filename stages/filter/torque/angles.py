@@ -2,7 +2,9 @@
 
 :class:`stages.filter.torque.hull.Hull` keeps its edge directions in an
 :class:`AngleTable` to find, per segment direction, the support vertices of the
-segment's line in O(1) (the O(N log E) kernel, :func:`stages.filter.torque.kernels.hull_block`).
+segment's line with one table lookup (``searchsorted`` only for the few queries
+next to a bin edge), in the O(N log E) kernel
+(:func:`stages.filter.torque.kernels.hull_block`).
 """
 
 from __future__ import annotations
