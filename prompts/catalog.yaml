@@ -1,5 +1,5 @@
 # Offline object catalog: everyday graspable objects, their part lists and
-# 2-D part geometry for the procedural renderer (stages/render/procedural.py).
+# 2-D part geometry for the procedural renderer (stages/render/procedural/).
 # Loaded and validated by domain/catalog.py (load_catalog); see that module
 # for the exact rules.
 #

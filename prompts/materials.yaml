@@ -1,5 +1,5 @@
 # Materials, colour words and table surfaces for the offline procedural
-# renderer (stages/render/procedural.py) and the scene descriptions.
+# renderer (stages/render/procedural/) and the scene descriptions.
 # Loaded and validated by domain/catalog.py (load_catalog).
 #
 # materials: name -> {color, jitter, texture, alpha}

@@ -1,4 +1,4 @@
-"""Tests for stages/render/procedural.py (and a smoke test of the sheet tool)."""
+"""Tests for the procedural renderer, stages/render/procedural/ (and a smoke test of the sheet tool)."""
 from __future__ import annotations
 
 import sys

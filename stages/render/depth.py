@@ -20,7 +20,7 @@ Model (all lengths in millimetres unless a name says ``_px``):
   ``z = D / (1 + tan(t) * (cos(phi) * x + sin(phi) * y))`` with ``x = (u - cu) / f``, ``y = (v - cv) / f``
   (:func:`surface_depth`).
 * **Objects.** Each object lies on the surface with the footprint the renderer drew
-  (:func:`stages.render.procedural._raster_local` at its pose). Every part gets a height profile from
+  (:func:`stages.render.procedural.raster_local` at its pose). Every part gets a height profile from
   its catalog shapes (:func:`height_map`): a part whose shapes are all ``ellipse`` / ``ring`` is a dome
   ``T * sqrt(1 - (1 - d / dmax)^2)``, with ``d`` the distance transform (px) of the part's own full
   footprint (other parts and objects ignored) and ``dmax`` its maximum; any other part is flat at ``T``.
@@ -51,7 +51,7 @@ from scipy import ndimage
 
 from domain.catalog import Catalog, CatalogObject
 from pipeline.config import require
-from stages.render.procedural import _raster_local, object_geometry
+from stages.render.procedural import object_geometry, raster_local
 
 __all__ = ["DepthParams", "HANDLE_WORDS", "REF_SIZE", "pixel_mm", "part_kind", "surface_depth",
            "height_map", "depth_map"]  # the PNG codec lives in domain/images.py
@@ -182,7 +182,7 @@ def height_map(objects: Sequence[Mapping], poses: Sequence[Mapping | None], cata
         at = (float(pose["length_px"]), float(pose.get("angle_deg", 0.0)), bool(pose.get("flip", False)),
               float(pose["cx"]), float(pose["cy"]))
         geom = object_geometry(cobj)
-        x0, y0, plab = _raster_local(geom, *at)
+        x0, y0, plab = raster_local(geom, *at)
         win = _overlap((H, W), 0, 0, plab.shape, x0, y0)
         if win is None:
             continue
@@ -196,7 +196,7 @@ def height_map(objects: Sequence[Mapping], poses: Sequence[Mapping | None], cata
             visible = plab == p + 1
             if not visible.any():
                 continue
-            px0, py0, solo = _raster_local([g for g in geom if g[0] == p], *at)
+            px0, py0, solo = raster_local([g for g in geom if g[0] == p], *at)
             prof = _part_height(solo > 0, *part_kind(cobj, p), mm_px, params)
             pw = _overlap(plab.shape, x0, y0, solo.shape, px0, py0)
             if pw is None:
