@@ -11,6 +11,9 @@ The LLM backends send the prompt ``scenes.prompt.version`` (``prompts/llm/<versi
 reply strictly with :func:`parse_reply` (one repair turn, then a reject that keeps the raw reply). Every
 record, from any backend, is checked again by :func:`validate_scene`, so malformed output becomes a
 reject with a reason instead of a crash. A scene's ``prompt`` field names the prompt fingerprint.
+
+The record's contract (:class:`SceneError`, :func:`validate_scene`, :data:`MAX_OBJECTS`) is in
+stages/scenes/record.py, the reply checker in stages/scenes/reply.py; this package re-exports both.
 """
 
 from __future__ import annotations
@@ -30,9 +33,10 @@ from pipeline.stage import Stage
 from stages.scenes.hf_chat import TransformersParams
 from stages.scenes.llm import PromptParams, RequestRefused
 from stages.scenes.openai_chat import OpenAIParams
+from stages.scenes.record import MAX_OBJECTS, SceneError, validate_scene
+from stages.scenes.reply import parse_reply, reply_errors
 
 BACKENDS = Registry("scenes")
-MAX_OBJECTS = 10  # the Grasp-Anything layout indexes objects with one digit
 
 
 @dataclass(frozen=True)
@@ -82,15 +86,6 @@ class ScenesConfig:
         require(0.0 <= self.extra_part_instruction <= 1.0, "extra_part_instruction", "must be in [0, 1]")
 
 
-class SceneError(ValueError):
-    """A backend could not produce a usable scene for one sample (reason code + detail)."""
-
-    def __init__(self, reason: str, detail: str):
-        super().__init__(f"{reason}: {detail}")
-        self.reason = reason
-        self.detail = detail
-
-
 class SceneBackend(Protocol):
     """One scene per sample (``generate``), or a chunk at once (``generate_batch``, preferred when present:
     the LLM backends batch and send requests concurrently)."""
@@ -101,42 +96,6 @@ class SceneBackend(Protocol):
 
     def generate(self, index: int, rng: np.random.Generator) -> dict[str, Any]:
         """Return ``{description, surface, objects, instructions}`` (see schemas.SCENES) or raise SceneError."""
-
-
-def validate_scene(scene: dict[str, Any]) -> str | None:
-    """Why a scene record is unusable, or None. Checks what later stages rely on."""
-    desc = scene.get("description")
-    if not isinstance(desc, str) or not desc.strip():
-        return "empty description"
-    objects = scene.get("objects") or []
-    if not objects:
-        return "no objects"
-    if len(objects) > MAX_OBJECTS:
-        return f"{len(objects)} objects (at most {MAX_OBJECTS})"
-    names = []
-    for i, obj in enumerate(objects):
-        if not obj.get("name"):
-            return f"object {i} has no name"
-        parts = obj.get("parts") or []
-        if not parts:
-            return f"object {i} ({obj['name']}) has no parts"
-        if len(set(parts)) != len(parts):
-            return f"object {i} ({obj['name']}) repeats a part: {parts}"
-        names.append(obj["phrase"] or obj["name"])
-    if len(set(names)) != len(names):
-        return f"two objects share a phrase, instructions would be ambiguous: {names}"
-    instructions = scene.get("instructions") or []
-    if not instructions:
-        return "no grasp instructions"
-    for ins in instructions:
-        j = ins.get("object_index")
-        if not isinstance(j, int) or not 0 <= j < len(objects):
-            return f"instruction {ins.get('text')!r} targets object {j}, scene has {len(objects)}"
-        if ins.get("part") not in objects[j]["parts"]:
-            return f"instruction {ins.get('text')!r} targets part {ins.get('part')!r} not in {objects[j]['parts']}"
-        if ins.get("level") not in ("object", "part"):
-            return f"instruction level {ins.get('level')!r}"
-    return None
 
 
 class ScenesStage(Stage):
@@ -213,9 +172,6 @@ def _transformers(config: ScenesConfig):
 
     return LLMScenes("transformers", TransformersChat(config.transformers), config)
 
-
-# after SceneError and validate_scene, which the reply checker imports from here
-from stages.scenes.reply import parse_reply, reply_errors  # noqa: E402
 
 __all__ = ["BACKENDS", "MAX_OBJECTS", "BalanceParams", "SceneError", "ScenesConfig", "ScenesStage",
            "parse_reply", "reply_errors", "validate_scene"]

@@ -27,6 +27,7 @@ from pathlib import Path
 
 from pipeline.config import require
 from stages.scenes.llm import Completion, Request
+from stages.scenes.reply import reply_schema
 
 
 @dataclass(frozen=True)
@@ -65,8 +66,6 @@ def compile_reply_grammar(tokenizer, vocab_size: int | None = None):
     """The reply schema as an xgrammar grammar over this tokenizer's vocabulary (compact JSON: no free
     whitespace between tokens, which a sampling model would otherwise spend tokens on)."""
     import xgrammar
-
-    from stages.scenes.reply import reply_schema
 
     info = xgrammar.TokenizerInfo.from_huggingface(tokenizer, vocab_size=vocab_size or len(tokenizer))
     return xgrammar.GrammarCompiler(info).compile_json_schema(json.dumps(reply_schema()), any_whitespace=False)

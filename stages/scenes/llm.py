@@ -28,6 +28,8 @@ import yaml
 
 from domain.catalog import PROMPTS_DIR
 from pipeline.config import require
+from stages.scenes.record import SceneError
+from stages.scenes.reply import SCHEMA_PATH as REPLY_SCHEMA_PATH, parse_reply, reply_errors
 
 LLM_PROMPTS_DIR = PROMPTS_DIR / "llm"
 RAW_REPLY_CHARS = 4000  # how much of a refused reply a reject's detail keeps (the request cache keeps all)
@@ -60,8 +62,6 @@ class PromptSet:
 
     @classmethod
     def load(cls, version: str, root: Path = LLM_PROMPTS_DIR) -> "PromptSet":
-        from stages.scenes.reply import SCHEMA_PATH as REPLY_SCHEMA_PATH
-
         folder = Path(root) / version
         manifest_path = folder / "manifest.yaml"
         if not manifest_path.is_file():
@@ -203,8 +203,6 @@ class LLMScenes:
     def _example(self, rng: np.random.Generator) -> dict[str, Any]:
         """A few-shot example: a template scene that the strict checker accepts as a reply (an example the
         checker would refuse would teach the model to be refused)."""
-        from stages.scenes import SceneError, parse_reply
-
         for _ in range(20):
             example = self.examples.generate(-1, rng)
             try:
@@ -222,8 +220,6 @@ class LLMScenes:
     # --- one chunk -----------------------------------------------------------------------------------------
     def generate_batch(self, rows: Sequence[dict], rngs: Sequence[np.random.Generator]) -> list[dict | Exception]:
         """A scene record, or the SceneError / RequestRefused that rejects it, per row (in order)."""
-        from stages.scenes import SceneError, parse_reply, reply_errors
-
         pending = [_Pending(row, self.first_request(row["id"], rng)) for row, rng in zip(rows, rngs)]
         results: list[dict | Exception | None] = [None] * len(rows)
         todo = list(range(len(rows)))
@@ -254,8 +250,6 @@ class LLMScenes:
 
 def _with_replies(exc, replies: list[str]):
     """The SceneError of a refused sample, its detail extended with the raw replies (capped)."""
-    from stages.scenes import SceneError
-
     shown = " | ".join(f"reply {k + 1}: {r[:RAW_REPLY_CHARS]!r}" for k, r in enumerate(replies))
     suffix = f" (after {len(replies) - 1} repair)" if len(replies) > 1 else ""
     return SceneError(exc.reason, f"{exc.detail}{suffix} || {shown}")

@@ -38,6 +38,7 @@ from typing import Any
 
 from pipeline.config import require
 from stages.scenes.llm import Completion, Request, RequestRefused
+from stages.scenes.reply import reply_schema
 
 DIALECTS = ("json_schema", "llamacpp", "vllm", "vllm-guided", "ollama", "none")
 RETRY_STATUS = frozenset({408, 409, 425, 429, 500, 502, 503, 504})
@@ -127,8 +128,6 @@ class OpenAIChat:
                                  "set (set it, or api_key_env: null for a server without keys)")
             headers["Authorization"] = f"Bearer {key}"
             self._secret = key
-        from stages.scenes.reply import reply_schema
-
         self._schema = reply_schema()
         timeout = httpx.Timeout(params.timeout_s, connect=min(params.timeout_s, 10.0))
         limits = httpx.Limits(max_connections=params.concurrency, max_keepalive_connections=params.concurrency)

@@ -8,7 +8,7 @@ same file as their structured-output schema)::
                   "material": str | null, "color": str | null, "attributes": [str, ...]}],  # last three optional
      "instructions": [{"text": str, "object_index": int, "part": str | null, "level": "object" | "part"}]}
 
-:func:`parse_reply` goes through four steps and raises :class:`stages.scenes.SceneError` at the first problem:
+:func:`parse_reply` goes through four steps and raises :class:`stages.scenes.record.SceneError` at the first problem:
 
 1. *decode*: the first balanced ``{...}`` of the text is decoded as JSON, so a code fence or chatter around one
    object is tolerated, a second object is not;
@@ -43,7 +43,7 @@ import jsonschema
 
 import schemas
 from domain.catalog import Catalog, load_catalog
-from stages.scenes import SceneError, validate_scene
+from stages.scenes.record import SceneError, validate_scene
 
 __all__ = ["REASONS", "SCHEMA_PATH", "ReplyLimits", "parse_reply", "reply_errors", "reply_schema"]
 
