@@ -1,7 +1,7 @@
 """Depth estimated from the rendered image by a transformers depth-estimation model (DPT, Depth Anything,
 ...), mapped to the project's depth encoding (uint16 millimetres, 0 = no depth).
 
-Params: ``render.depth_model`` (:class:`stages.render.DepthModelParams`). The model is a local folder or a hub
+Params: ``render.depth_model`` (:class:`stages.render.config.DepthModelParams`). The model is a local folder or a hub
 id (``AutoImageProcessor`` + ``AutoModelForDepthEstimation``; revision and placement as in
 :mod:`stages.render.hub`). Every forward pass gets exactly ``batch_size`` images (a short batch padded with
 copies of its last image, dropped after), so an image's depth does not depend on its batch.
@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from stages.render import DepthModelParams
+from stages.render.config import DepthModelParams
 from stages.render.hub import folder_revision, model_source, placement
 
 __all__ = ["KEY", "DepthEstimator", "relative_to_mm"]

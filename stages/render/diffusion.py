@@ -1,7 +1,7 @@
 """The ``diffusers`` render backend: a Stable Diffusion-family text-to-image pipeline prompted with the
 scene description.
 
-Rules (params under ``render.diffusers``, :class:`stages.render.DiffusersParams`):
+Rules (params under ``render.diffusers``, :class:`stages.render.config.DiffusersParams`):
 
 - **Model.** ``model`` is a local pipeline folder (``model_index.json`` inside) or a hub model id
   (``stabilityai/stable-diffusion-2-1`` is the anchor; ``stabilityai/sd-turbo`` / ``sdxl-turbo`` for speed),
@@ -46,7 +46,8 @@ import cv2
 import numpy as np
 
 from pipeline.chunk import Reject
-from stages.render import DiffusersParams, Frame
+from stages.render.config import DiffusersParams
+from stages.render.frame import Frame
 from stages.render.hub import folder_revision, model_source, placement
 
 __all__ = ["KEY", "DiffusersRenderer", "fit_prompt", "fit_to_size", "sample_seed", "scheduler_class", "to_uint8"]
