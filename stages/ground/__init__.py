@@ -25,13 +25,16 @@ Rejects, per item (the object or part is dropped with a reason) unless marked pe
   size, RLE counts that do not describe it) or a part list of another length than the scene's;
 - per sample: ``corrupt_image`` (the image or its depth does not decode, or not at the record's size);
   ``nothing_grounded`` when no object is usable.
+
+What a backend returns (:class:`Segment`, :data:`Found`, the :class:`GroundBackend` interface) is in
+stages/ground/segment.py, which the segmenter backends import; this package re-exports it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Literal, Protocol
+from typing import Literal
 
 import numpy as np
 
@@ -48,6 +51,10 @@ from stages.ground.review import ReviewParams
 from stages.ground.clipseg import ClipSegParams
 from stages.ground.detectors import GroundingDinoParams, Owlv2Params
 from stages.ground.sam import SamParams
+from stages.ground.segment import Found, GroundBackend, Segment
+
+__all__ = ["BACKENDS", "Found", "GroundBackend", "GroundConfig", "GroundStage", "RendererBackend", "Segment",
+           "ground_objects"]
 
 BACKENDS = Registry("ground")
 
@@ -72,31 +79,6 @@ class GroundConfig:
         require(self.min_part_area >= 1, "min_part_area", f"must be >= 1, got {self.min_part_area}")
         require(devices.valid_device(self.device), "device", f"must be {devices.DEVICES}, got {self.device!r}")
         require(self.dtype in devices.DTYPES, "dtype", f"must be one of {', '.join(devices.DTYPES)}, got {self.dtype!r}")
-
-
-@dataclass
-class Segment:
-    """One object found in an image: its visible mask and its parts' masks (in the scene's part order;
-    ``None`` for a part the segmenter did not find)."""
-
-    object_index: int
-    mask: np.ndarray
-    score: float
-    parts: list[np.ndarray | None]
-    part_scores: list[float]
-
-
-Found = tuple[list[Segment], list[tuple[int, str, str]]]
-
-
-class GroundBackend(Protocol):
-    name: str
-    model: str | None
-    rules: RulesParams | None  # the mask rules its segments are checked against; None: exact masks
-
-    def segment(self, scenes: Sequence[dict], rendered: Sequence[dict], images: Sequence[np.ndarray]) -> list[Found]:
-        """For each sample of a batch (its scene, render row and (H, W, 3) uint8 RGB image): the segments
-        of the objects found, and (object_index, reason, detail) for the objects not found."""
 
 
 class RendererBackend:

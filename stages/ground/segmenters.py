@@ -28,15 +28,15 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from stages.ground import Segment
 from stages.ground.assign import Claim, Miss, assign_boxes
 from stages.ground.clipseg import ClipSegParts
 from stages.ground.detectors import Detector, GroundingDinoDetector, Owlv2Detector
 from stages.ground.sam import SamImage, SamSegmenter
+from stages.ground.segment import Segment
 
 
 class SegmenterBackend:
-    """A :class:`stages.ground.GroundBackend` on a detector, SAM and CLIPSeg (module docstring)."""
+    """A :class:`stages.ground.segment.GroundBackend` on a detector, SAM and CLIPSeg (module docstring)."""
 
     def __init__(self, name: str, config, detector: Detector, sam: SamSegmenter, parts: ClipSegParts):
         self.name = name
