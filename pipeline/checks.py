@@ -4,15 +4,15 @@ Each section of the params is validated on its own when it is built (unknown key
 combination decides is checked here, so a configuration that cannot work fails at start, naming its keys,
 instead of an hour into a run:
 
-- a render backend that draws no masks (text-to-image) with ``ground.backend: renderer``, which can only
-  hand on the procedural renderer's ground truth;
+- each stage's own rules, from its :meth:`pipeline.stage.Stage.check` hook, which sees its config, every
+  stage's config (for rules across stages) and the environment: a render backend that draws no masks with a
+  ground backend that needs them, a chat server without its model name or key, ...;
 - a model path of a selected backend that does not exist (paths only: a hub id is looked up by the
   backend when it loads);
-- ``device: cuda`` asked for where torch sees no CUDA device;
-- the ``openai`` scenes backend without a model name or without its API key variable set.
+- ``device: cuda`` asked for where torch sees no CUDA device.
 
-Only the backends a stage has selected are checked: a bad path under an unused backend's section is left
-alone.
+Only the backends a stage has selected are checked for paths and devices: a bad path under an unused
+backend's section is left alone. This module names no backend: which backend needs what is the stages'.
 """
 
 from __future__ import annotations
@@ -23,10 +23,6 @@ from dataclasses import dataclass, fields, is_dataclass
 from pathlib import Path
 from typing import Any
 
-# render backends whose images come without object masks (text-to-image)
-MASKLESS_RENDER = frozenset({"diffusers"})
-# ground backends that need the render stage's masks
-NEEDS_RENDER_MASKS = frozenset({"renderer"})
 # config fields that name a model file or folder
 PATH_FIELDS = frozenset({"model", "weights", "model_path", "detector", "segmenter", "part_model", "depth_model",
                          "clip_model", "sam_model"})
@@ -103,23 +99,11 @@ def _devices(prefix: str, config: Any) -> Iterable[tuple[str, str]]:
 def cross_checks(configs: Mapping[str, Any], environ: Mapping[str, str] = os.environ,
                  cuda_available: Callable[[], bool] | None = None, root: Path | None = None) -> list[Problem]:
     """Every problem of this combination of stage configs (by section name), in a stable order."""
+    from stages import get_stage
+
     problems: list[Problem] = []
-    render, ground = configs.get("render"), configs.get("ground")
-    if render is not None and ground is not None:
-        if render.backend in MASKLESS_RENDER and ground.backend in NEEDS_RENDER_MASKS:
-            problems.append(Problem(("render.backend", "ground.backend"),
-                                    f"render.backend {render.backend!r} draws no object masks, and ground.backend "
-                                    f"{ground.backend!r} can only hand on the renderer's; choose a segmenter ground "
-                                    "backend (python -m pipeline stages lists them)"))
-    scenes = configs.get("scenes")
-    if scenes is not None and scenes.backend == "openai":
-        if not scenes.openai.model:
-            problems.append(Problem(("scenes.openai.model",), "name the model the server serves"))
-        env = scenes.openai.api_key_env
-        if env and not environ.get(env):
-            problems.append(Problem(("scenes.openai.api_key_env",),
-                                    f"the environment variable {env} is not set (or api_key_env: null for a server "
-                                    "without keys)"))
+    for stage, config in configs.items():
+        problems += get_stage(stage).check(config, configs, environ)
     wants_cuda = []
     for stage, config in configs.items():
         for prefix, section in _selected_sections(stage, config):

@@ -23,14 +23,17 @@ fingerprint and skip, the accounting (in = out + rejected), the rejects ledger, 
   ``outputs.json``, written last, and skips the stage when its fingerprint and files are unchanged.
 
 A new kind is a subclass here and one entry in the runner's table of kinds.
+
+Every stage may also refuse a combination of settings before any work: :meth:`Stage.check`, run for each
+stage by :func:`pipeline.checks.cross_checks` (``python -m pipeline check`` and every ``run``).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import pyarrow as pa
 
@@ -38,6 +41,9 @@ from pipeline.chunk import ChunkContext, Reject
 from pipeline.config import RunParams, to_dict
 from pipeline.registry import Registry
 from pipeline.store import code_version
+
+if TYPE_CHECKING:
+    from pipeline.checks import Problem
 
 CORE_CODE = ("pipeline", "schemas", "domain")
 
@@ -71,6 +77,15 @@ class Stage:
         self._ready = False
 
     # --- hooks -------------------------------------------------------------------------------------------
+    @classmethod
+    def check(cls, config: Any, configs: Mapping[str, Any], environ: Mapping[str, str]) -> Iterable[Problem]:
+        """The problems of this stage's settings that its section alone cannot decide, found before any
+        work (:func:`pipeline.checks.cross_checks` calls it for every stage in ``configs``, in that order): ``config`` is
+        this stage's config, ``configs`` every stage's by section name (this one's included; a stage may be
+        missing), ``environ`` the environment. Model paths and CUDA devices are checked for every stage by
+        :mod:`pipeline.checks` itself. Default: no problem."""
+        return ()
+
     def setup(self) -> None:
         """Heavy initialisation (models, catalogs); called once per process, before its first task."""
 

@@ -32,9 +32,9 @@ stages/ground/segment.py, which the segmenter backends import; this package re-e
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -43,9 +43,11 @@ from pipeline.config import require
 from domain.images import ImageDecodeError, decode_depth_png, decode_image
 from domain.masks import bbox_xyxy, decode_mask, encode_mask
 from pipeline.registry import Registry
+from pipeline.checks import Problem
 from pipeline.chunk import ChunkContext, Reject
 from pipeline.stage import Stage
 from pipeline import devices
+from stages import get_stage
 from stages.ground.assign import RulesParams, border_share, inside_share, mask_iou, resolve_mask_overlaps
 from stages.ground.review import ReviewParams
 from stages.ground.clipseg import ClipSegParams
@@ -232,6 +234,21 @@ class GroundStage(Stage):
     code = ("stages/__init__.py", "stages/ground", "prompts/catalog.yaml", "prompts/materials.yaml",
             "prompts/lvis_v1_categories.tsv")
     backends = BACKENDS
+    needs_render_masks = frozenset({"renderer"})  # backends that only hand on the render stage's masks
+
+    @classmethod
+    def check(cls, config: GroundConfig, configs: Mapping[str, Any], environ: Mapping[str, str]) -> list[Problem]:
+        """A backend of :attr:`needs_render_masks` after a render backend that draws no masks (the render
+        stage's ``maskless_backends``) has nothing to hand on."""
+        render = configs.get("render")
+        if render is None or config.backend not in cls.needs_render_masks:
+            return []
+        if render.backend not in get_stage("render").maskless_backends:
+            return []
+        return [Problem(("render.backend", "ground.backend"),
+                        f"render.backend {render.backend!r} draws no object masks, and ground.backend "
+                        f"{config.backend!r} can only hand on the renderer's; choose a segmenter ground "
+                        "backend (python -m pipeline stages lists them)")]
 
     @property
     def uses_model(self) -> bool:

@@ -135,6 +135,8 @@ class RenderStage(Stage):
     code = ("stages/__init__.py", "stages/render", "prompts/catalog.yaml", "prompts/materials.yaml",
             "prompts/lvis_v1_categories.tsv")
     backends = BACKENDS
+    # backends whose images come without object masks (text-to-image): the ground stage's check reads this
+    maskless_backends = frozenset({"diffusers"})
 
     @property
     def uses_model(self) -> bool:

@@ -18,13 +18,14 @@ stages/scenes/record.py, the reply checker in stages/scenes/reply.py; this packa
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 
 import schemas
+from pipeline.checks import Problem
 from pipeline.config import require
 from pipeline.ids import sample_id
 from pipeline.registry import Registry
@@ -108,6 +109,21 @@ class ScenesStage(Stage):
     code = ("stages/__init__.py", "stages/scenes", "prompts/catalog.yaml", "prompts/materials.yaml",
             "prompts/templates.yaml", "prompts/lvis_v1_categories.tsv", "prompts/llm")
     backends = BACKENDS
+
+    @classmethod
+    def check(cls, config: ScenesConfig, configs: Mapping[str, Any], environ: Mapping[str, str]) -> list[Problem]:
+        """The ``openai`` backend needs the model's name, and the key's variable set when it names one."""
+        problems: list[Problem] = []
+        if config.backend != "openai":
+            return problems
+        if not config.openai.model:
+            problems.append(Problem(("scenes.openai.model",), "name the model the server serves"))
+        env = config.openai.api_key_env
+        if env and not environ.get(env):
+            problems.append(Problem(("scenes.openai.api_key_env",),
+                                    f"the environment variable {env} is not set (or api_key_env: null for a server "
+                                    "without keys)"))
+        return problems
 
     def setup(self) -> None:
         self.backend = BACKENDS.create(self.config.backend, self.config)
