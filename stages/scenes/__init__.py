@@ -11,17 +11,21 @@ The LLM backends send the prompt ``scenes.prompt.version`` (``prompts/llm/<versi
 reply strictly with :func:`parse_reply` (one repair turn, then a reject that keeps the raw reply). Every
 record, from any backend, is checked again by :func:`validate_scene`, so malformed output becomes a
 reject with a reason instead of a crash. A scene's ``prompt`` field names the prompt fingerprint.
+
+The record's contract (:class:`SceneError`, :func:`validate_scene`, :data:`MAX_OBJECTS`) is in
+stages/scenes/record.py, the reply checker in stages/scenes/reply.py; this package re-exports both.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 
 import schemas
+from pipeline.checks import Problem
 from pipeline.config import require
 from pipeline.ids import sample_id
 from pipeline.registry import Registry
@@ -30,9 +34,10 @@ from pipeline.stage import Stage
 from stages.scenes.hf_chat import TransformersParams
 from stages.scenes.llm import PromptParams, RequestRefused
 from stages.scenes.openai_chat import OpenAIParams
+from stages.scenes.record import MAX_OBJECTS, SceneError, validate_scene
+from stages.scenes.reply import parse_reply, reply_errors
 
 BACKENDS = Registry("scenes")
-MAX_OBJECTS = 10  # the Grasp-Anything layout indexes objects with one digit
 
 
 @dataclass(frozen=True)
@@ -82,15 +87,6 @@ class ScenesConfig:
         require(0.0 <= self.extra_part_instruction <= 1.0, "extra_part_instruction", "must be in [0, 1]")
 
 
-class SceneError(ValueError):
-    """A backend could not produce a usable scene for one sample (reason code + detail)."""
-
-    def __init__(self, reason: str, detail: str):
-        super().__init__(f"{reason}: {detail}")
-        self.reason = reason
-        self.detail = detail
-
-
 class SceneBackend(Protocol):
     """One scene per sample (``generate``), or a chunk at once (``generate_batch``, preferred when present:
     the LLM backends batch and send requests concurrently)."""
@@ -103,42 +99,6 @@ class SceneBackend(Protocol):
         """Return ``{description, surface, objects, instructions}`` (see schemas.SCENES) or raise SceneError."""
 
 
-def validate_scene(scene: dict[str, Any]) -> str | None:
-    """Why a scene record is unusable, or None. Checks what later stages rely on."""
-    desc = scene.get("description")
-    if not isinstance(desc, str) or not desc.strip():
-        return "empty description"
-    objects = scene.get("objects") or []
-    if not objects:
-        return "no objects"
-    if len(objects) > MAX_OBJECTS:
-        return f"{len(objects)} objects (at most {MAX_OBJECTS})"
-    names = []
-    for i, obj in enumerate(objects):
-        if not obj.get("name"):
-            return f"object {i} has no name"
-        parts = obj.get("parts") or []
-        if not parts:
-            return f"object {i} ({obj['name']}) has no parts"
-        if len(set(parts)) != len(parts):
-            return f"object {i} ({obj['name']}) repeats a part: {parts}"
-        names.append(obj["phrase"] or obj["name"])
-    if len(set(names)) != len(names):
-        return f"two objects share a phrase, instructions would be ambiguous: {names}"
-    instructions = scene.get("instructions") or []
-    if not instructions:
-        return "no grasp instructions"
-    for ins in instructions:
-        j = ins.get("object_index")
-        if not isinstance(j, int) or not 0 <= j < len(objects):
-            return f"instruction {ins.get('text')!r} targets object {j}, scene has {len(objects)}"
-        if ins.get("part") not in objects[j]["parts"]:
-            return f"instruction {ins.get('text')!r} targets part {ins.get('part')!r} not in {objects[j]['parts']}"
-        if ins.get("level") not in ("object", "part"):
-            return f"instruction level {ins.get('level')!r}"
-    return None
-
-
 class ScenesStage(Stage):
     name = "scenes"
     model_backends = frozenset({"transformers"})  # Ray: actors that hold the LLM
@@ -149,6 +109,21 @@ class ScenesStage(Stage):
     code = ("stages/__init__.py", "stages/scenes", "prompts/catalog.yaml", "prompts/materials.yaml",
             "prompts/templates.yaml", "prompts/lvis_v1_categories.tsv", "prompts/llm")
     backends = BACKENDS
+
+    @classmethod
+    def check(cls, config: ScenesConfig, configs: Mapping[str, Any], environ: Mapping[str, str]) -> list[Problem]:
+        """The ``openai`` backend needs the model's name, and the key's variable set when it names one."""
+        problems: list[Problem] = []
+        if config.backend != "openai":
+            return problems
+        if not config.openai.model:
+            problems.append(Problem(("scenes.openai.model",), "name the model the server serves"))
+        env = config.openai.api_key_env
+        if env and not environ.get(env):
+            problems.append(Problem(("scenes.openai.api_key_env",),
+                                    f"the environment variable {env} is not set (or api_key_env: null for a server "
+                                    "without keys)"))
+        return problems
 
     def setup(self) -> None:
         self.backend = BACKENDS.create(self.config.backend, self.config)
@@ -213,9 +188,6 @@ def _transformers(config: ScenesConfig):
 
     return LLMScenes("transformers", TransformersChat(config.transformers), config)
 
-
-# after SceneError and validate_scene, which the reply checker imports from here
-from stages.scenes.reply import parse_reply, reply_errors  # noqa: E402
 
 __all__ = ["BACKENDS", "MAX_OBJECTS", "BalanceParams", "SceneError", "ScenesConfig", "ScenesStage",
            "parse_reply", "reply_errors", "validate_scene"]
