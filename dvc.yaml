@@ -61,7 +61,7 @@ stages:
       - data/evaluate: {cache: false}
   report:
     cmd: python -m pipeline run report
-    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/report.py, stages/report_plots.py, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard, data/evaluate, shards]
+    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/report.py, stages/report_plots.py, stages/filter, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard, data/evaluate, shards]
     params: [report, shard]
     metrics:
       - metrics.json: {cache: false}

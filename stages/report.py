@@ -407,7 +407,7 @@ class ReportStage(SinkStage):
     sources = CHUNKED + ("shard", "evaluate")
     config_cls = ReportConfig
     spread_outputs = True
-    code = ("stages/report.py", "stages/report_plots.py", "dataset")
+    code = ("stages/__init__.py", "stages/report.py", "stages/report_plots.py", "stages/filter", "dataset")
 
     def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
         return Path(".")  # metrics, timings and plots_dir are paths from the working directory

@@ -164,3 +164,24 @@ def test_no_private_name_crosses_a_module():
     mods = modules()
     uses = {m: u for m, f in mods.items() if (u := private_uses(m, f, mods))}
     assert not uses, f"private names used across modules: {uses}"
+
+
+def test_each_stage_declares_the_code_it_imports():
+    """A stage's fingerprint and its dvc.yaml deps hash its declared ``code`` and the core folders; a
+    project module it imports (directly or not) from outside them would change its output unnoticed."""
+    from pipeline.stage import CORE_CODE
+    from stages import ORDER, get_stage
+
+    mods = modules()
+    edges = {m: {t for t, _ in imports(m, f, mods)} for m, f in mods.items()}
+    for name in ORDER:
+        covered = [*CORE_CODE, *get_stage(name).code]
+        start = f"stages.{name}"
+        seen, todo = {start}, [start]
+        while todo:
+            for t in edges[todo.pop()] - seen:
+                seen.add(t)
+                todo.append(t)
+        files = {str(mods[m].relative_to(ROOT)) for m in seen}
+        missing = sorted(f for f in files if not any(f == c or f.startswith(f"{c}/") for c in covered))
+        assert not missing, f"{name} imports code it does not declare: {missing}"
