@@ -125,13 +125,13 @@ def tile_rates(blocks=(1024, 2048, 4096), dims: int = 384, seconds: float = 2.0)
     """The retrieval's matrix product (a block of B pooled vectors against a tile of earlier ones, as
     ``stages.dedup`` sizes it) in GFLOP/s on this process's threads, and what the N^2/2 products of a
     million scenes would take at that rate (the gate and top-k selection over them come on top)."""
-    from stages.dedup.retrieval import _TILE_ELEMENTS
+    from stages.dedup.retrieval import TILE_ELEMENTS
 
     rng = np.random.default_rng(0)
-    lines = ["", f"retrieval tiles ({dims} dims, {_TILE_ELEMENTS:,d} cosines a tile)",
+    lines = ["", f"retrieval tiles ({dims} dims, {TILE_ELEMENTS:,d} cosines a tile)",
              f"  {'block':>6} {'tile':>8} {'GFLOP/s':>8} {'1M scenes, h':>13}"]
     for b in blocks:
-        t = _TILE_ELEMENTS // b
+        t = TILE_ELEMENTS // b
         q, kept = rng.random((b, dims), dtype=np.float32), rng.random((dims, t), dtype=np.float32)
         n, t0 = 0, time.perf_counter()
         while time.perf_counter() - t0 < seconds:

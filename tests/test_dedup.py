@@ -89,7 +89,7 @@ def test_threshold_is_strict_and_the_match_is_the_best_scoring_kept_scene():
 
 
 def test_equal_scores_and_equal_cosines_go_to_the_earliest_kept_scene(monkeypatch):
-    monkeypatch.setattr(dd.retrieval, "_TILE_ELEMENTS", 6)  # tiles of 2k rows: several tiles, every merge path
+    monkeypatch.setattr(dd.retrieval, "TILE_ELEMENTS", 6)  # tiles of 2k rows: several tiles, every merge path
     # four words: pooled entries 1/2, so every cosine and F1 is exact and copies tie exactly (a cosine
     # computed in two different matrix products may otherwise differ in its last bit)
     copies = [words(0, 1, 2, 3)] * 40  # more ties than numpy's small-array (stable) sorts see
@@ -111,7 +111,7 @@ def test_equal_scores_go_to_the_earlier_scene_whatever_the_retrieval_order():
 
 
 def test_retrieval_is_the_exact_top_k_among_earlier_scenes_above_the_gate(monkeypatch):
-    monkeypatch.setattr(dd.retrieval, "_TILE_ELEMENTS", 50)  # tiles of a few scenes: every merge path
+    monkeypatch.setattr(dd.retrieval, "TILE_ELEMENTS", 50)  # tiles of a few scenes: every merge path
     rng = np.random.default_rng(3)
 
     def units(n):  # four entries +-1/2, the rest 0: unit norm, and every cosine is a multiple of 1/4, exactly

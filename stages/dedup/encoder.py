@@ -142,7 +142,7 @@ class Encoder:
         return Encoded(tokens, weights, offsets, pooled)
 
 
-def _dot_t(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def dot_t(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a @ b.T`` in float32 through torch (its MKL kernels run ~1.7x numpy's OpenBLAS here)."""
     import torch
 
@@ -161,7 +161,7 @@ def bertscore_f1(q_tokens: np.ndarray, q_weights: np.ndarray, c_tokens: np.ndarr
     (up to rounding).
     One (Lq x D) @ (D x Lc) product: O(Lq Lc D). Returns (m,) float64.
     """
-    sim = _dot_t(q_tokens, c_tokens)
+    sim = dot_t(q_tokens, c_tokens)
     p = q_weights @ np.maximum.reduceat(sim, starts, axis=1)
     r = np.add.reduceat(sim.max(axis=0) * c_weights, starts)
     with np.errstate(invalid="ignore", divide="ignore"):

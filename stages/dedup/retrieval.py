@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from stages.dedup.encoder import _dot_t
+from stages.dedup.encoder import dot_t
 
-_TILE_ELEMENTS = 1 << 24  # cosines per retrieval tile (B x T float32, 64 MB)
+TILE_ELEMENTS = 1 << 24  # cosines per retrieval tile (B x T float32, 64 MB)
 
 
 def _merge_top_k(vals: np.ndarray, pos: np.ndarray, sim: np.ndarray, start: int) -> None:
@@ -38,7 +38,7 @@ def retrieve(q: np.ndarray, start: int, load_block, b: int, block: int, k: int, 
     equal cosines the earlier position. ``load_block(p)`` gives block p's pooled embeddings (p <= b).
     Returns (query positions, candidate positions), sorted by query then candidate. O(len(q) start D)."""
     n = len(q)
-    tile = max(1, _TILE_ELEMENTS // max(1, n))
+    tile = max(1, TILE_ELEMENTS // max(1, n))
     if k:
         vals = np.full((n, k), -np.inf, np.float32)
         pos = np.full((n, k), -1, np.int64)
@@ -47,7 +47,7 @@ def retrieve(q: np.ndarray, start: int, load_block, b: int, block: int, k: int, 
         kept = q if p == b else load_block(p)
         for t0 in range(0, len(kept), tile):
             part = kept[t0:t0 + tile]
-            sim = _dot_t(q, part)
+            sim = dot_t(q, part)
             first = p * block + t0
             if p == b:  # the block against itself: only earlier positions
                 sim[np.arange(n)[:, None] <= np.arange(t0, t0 + len(part))[None, :]] = -np.inf
@@ -85,7 +85,7 @@ def kmeans(x: np.ndarray, k: int, iterations: int = 10) -> np.ndarray:
 
 def nearest_centroid(x: np.ndarray, centroids: np.ndarray) -> np.ndarray:
     """The index of each row's most similar centroid (equal: the lower index)."""
-    return np.argmax(_dot_t(np.ascontiguousarray(x, np.float32), centroids), axis=1).astype(np.int64)
+    return np.argmax(dot_t(np.ascontiguousarray(x, np.float32), centroids), axis=1).astype(np.int64)
 
 
 def spread_labels(q: np.ndarray, c: np.ndarray, label: np.ndarray, iterations: int = 3) -> np.ndarray:
