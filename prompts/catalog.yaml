@@ -1,7 +1,7 @@
 # Offline object catalog: everyday graspable objects, their part lists and
 # 2-D part geometry for the procedural renderer (stages/render/procedural.py).
-# Loaded and validated by domain/catalog.py (load_catalog); see that module
-# for the exact rules.
+# Loaded and validated by domain/catalog/ (load_catalog); see its shapes.py
+# and objects.py for the exact rules.
 #
 # Per object:
 #   key         unique snake_case id

@@ -1,6 +1,6 @@
 # Materials, colour words and table surfaces for the offline procedural
 # renderer (stages/render/procedural.py) and the scene descriptions.
-# Loaded and validated by domain/catalog.py (load_catalog).
+# Loaded and validated by domain/catalog/ (load_catalog, domain/catalog/materials.py).
 #
 # materials: name -> {color, jitter, texture, alpha}
 #   name     the material word a description may use ("a steel knife").

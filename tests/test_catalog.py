@@ -1,4 +1,4 @@
-"""Tests for domain/catalog.py, the shipped catalog and tools/derive_lvis.py."""
+"""Tests for the domain/catalog/ package, the shipped catalog and tools/derive_lvis.py."""
 from __future__ import annotations
 
 import sys
