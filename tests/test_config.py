@@ -76,6 +76,27 @@ def test_load_params_errors(tmp_path):
         load_params(lst)
 
 
+def _not_held(config, data, key: str) -> tuple[list[str], int]:
+    """The keys of ``data`` (a params section) whose value the built ``config`` does not hold, and how many
+    values were compared: a mapping is compared field by field, a list as a tuple, a number by value."""
+    wrong, n = [], 0
+    for k, v in (data or {}).items():
+        got = getattr(config, k)
+        if isinstance(v, dict):
+            w, m = _not_held(got, v, f"{key}.{k}")
+            wrong, n = wrong + w, n + m
+        else:
+            n += 1
+            if (tuple(v) if isinstance(v, list) else v) != got:
+                wrong.append(f"{key}.{k}: built {got!r}, the file says {v!r}")
+    return wrong, n
+
+
+def test_a_value_the_config_does_not_hold_is_found():
+    assert _not_held(Cfg(width=4, inner=Inner(2)), {"width": 4, "inner": {"k": 3}}, "sec") == (
+        ["sec.inner.k: built 2, the file says 3"], 2)
+
+
 @pytest.mark.parametrize("path", ["params.yaml", "models/graspnet/train-data.yaml"])
 def test_repo_params_are_valid(path):
     from pipeline.config import build
@@ -85,9 +106,18 @@ def test_repo_params_are_valid(path):
 
     params = load_params(ROOT / path)
     check_sections(params, PARAM_SECTIONS)
+    wrong, compared = [], {}
     for name in ORDER:
-        make_stage(get_stage(name), params)
-    build(TrainConfig, params.get("train_grasp"), "train_grasp")
+        stage = make_stage(get_stage(name), params)
+        assert (stage.run.seed, stage.run.chunk_size) == (params["seed"], params["chunk_size"]), name
+        for section in (name, *stage.sections_read):  # each config holds every value the file sets
+            w, compared[section] = _not_held(stage.config if section == name else stage.sections[section],
+                                             params.get(section), section)
+            wrong += w
+    w, compared["train_grasp"] = _not_held(build(TrainConfig, params.get("train_grasp"), "train_grasp"),
+                                           params.get("train_grasp"), "train_grasp")
+    assert not wrong + w, wrong + w
+    assert {s for s, n in compared.items() if n} == {s for s in (*ORDER, "train_grasp") if params.get(s)}  # none skipped
 
 
 def test_train_grasp_params_fail_naming_the_key():
