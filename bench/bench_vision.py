@@ -12,7 +12,10 @@ configs, saved and loaded through the stages' real ``from_pretrained`` path:
 For each, "bare" is the model call alone (the diffusers pipeline call, the depth forward with its
 processor, the detector / SAM / CLIPSeg calls), and "stage" is the stage run over one chunk of the same
 samples (prompt fitting, PNG encoding, mask RLEs, rules, Parquet). The ratio stage / bare is the
-pipeline's overhead; the target is at most 1.10.
+pipeline's overhead; the target is at most 1.10. The last line of output is JSON: per stage the two times
+and their ratio, and what the runs produced (counts and shapes, and for render the largest pixel difference
+between the stage's images and the bare calls' images, which see the same prompts and seeds), so that
+``tests/test_bench_vision.py`` can check the stage and the bare calls did the same work.
 
     python bench/bench_vision.py                 # on a GPU: full size (a few minutes)
     python bench/bench_vision.py --size tiny     # anywhere: tiny models, checks the script runs
@@ -129,12 +132,18 @@ def write_chunk(folder: Path, rows: list[dict], schema) -> None:
                               "n_rejected": 0})
 
 
-def timed(fn, sync) -> float:
+def timed(fn, sync) -> tuple[float, object]:
+    """Seconds ``fn()`` takes (the device synchronised before and after), and what it returned."""
     sync()
     t0 = time.perf_counter()
-    fn()
+    out = fn()
     sync()
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, out
+
+
+def shapes(arrays) -> list[list]:
+    """The distinct (shape..., dtype) of ``arrays``, sorted: what a run produced, in JSON."""
+    return [list(t) for t in sorted({(*a.shape, str(a.dtype)) for a in arrays}, key=str)]
 
 
 def main() -> None:
@@ -148,13 +157,13 @@ def main() -> None:
 
     import schemas
     from pipeline.config import RunParams, build
-    from domain.images import decode_image
+    from domain.images import decode_depth_png, decode_image
     from pipeline.ids import rng_for
     from pipeline.runner import run_stage
     from pipeline.store import ChunkStore
     from stages.ground import GroundConfig, GroundStage
     from stages.render import RenderConfig, RenderStage
-    from stages.render.diffusion import fit_prompt, sample_seed
+    from stages.render.diffusion import fit_prompt, fit_to_size, sample_seed, to_uint8
 
     cuda = torch.cuda.is_available()
     sync = torch.cuda.synchronize if cuda else (lambda: None)
@@ -184,12 +193,21 @@ def main() -> None:
         seeds = [sample_seed(rng_for(1, s["id"], "render")) for s in rows]
         batches = [(prompts[i:i + args.batch], seeds[i:i + args.batch]) for i in range(0, len(rows), args.batch)]
         r.pipe(**r.pipeline_kwargs(*batches[0]))  # warm-up (kernels, allocator)
-        bare = timed(lambda: [r.pipe(**r.pipeline_kwargs(p, s)) for p, s in batches], sync)
-        full = timed(lambda: run_stage(stage, data, progress=False), sync)
+        bare, outs = timed(lambda: [r.pipe(**r.pipeline_kwargs(p, s)) for p, s in batches], sync)
+        full, summary = timed(lambda: run_stage(stage, data, progress=False), sync)
+        rendered = ChunkStore(data / "render").read(0).to_pylist()
+        images = [decode_image(x["image"]["bytes"]) for x in rendered]
+        bare_images = [fit_to_size(to_uint8(im), size, size)  # what the stage makes of a pipeline image
+                       for (p, _), out in zip(batches, outs) for im in out.images[:len(p)]]
+        bare_by_id = dict(zip((s["id"] for s in rows), bare_images))
+        facts = {"render (diffusers)": {
+            "n_in": summary.n_in, "n_out": summary.n_out, "n_rejected": summary.n_rejected, "images": shapes(images),
+            "bare_images": len(bare_images), "bare_shapes": shapes(bare_images),
+            "max_abs_diff_to_bare": max((int(np.abs(im.astype(np.int16) - bare_by_id[x["id"]]).max())
+                                         for x, im in zip(rendered, images)), default=None)}}
         results.append(("render (diffusers)", bare, full))
 
         # --- depth: the render stage's depth step vs the bare forward -------------------------------------
-        images = [decode_image(x["image"]["bytes"]) for x in ChunkStore(data / "render").read(0).to_pylist()]
         depth_cfg = build(RenderConfig, {"backend": "diffusers", "width": size, "height": size,
                                          "diffusers": {"model": models["sd"], "steps": steps, "guidance_scale": 0.0,
                                                        "batch_size": args.batch},
@@ -198,8 +216,14 @@ def main() -> None:
         dstage.ensure_setup()
         est = dstage.estimator
         est.estimate(images[: args.batch])
-        bare_depth = timed(lambda: est.estimate(images), sync)
-        with_depth = timed(lambda: run_stage(dstage, data, out_dir=tmp / "render-depth", progress=False), sync)
+        bare_depth, maps = timed(lambda: est.estimate(images), sync)
+        with_depth, dsummary = timed(lambda: run_stage(dstage, data, out_dir=tmp / "render-depth", progress=False), sync)
+        depths = [decode_depth_png(x["depth"]["bytes"]) if x["depth"] else None
+                  for x in ChunkStore(tmp / "render-depth").read(0).to_pylist()]
+        facts["depth (in render)"] = {
+            "n_in": dsummary.n_in, "n_out": dsummary.n_out, "n_rejected": dsummary.n_rejected,
+            "without_depth": sum(d is None for d in depths), "depths": shapes(d for d in depths if d is not None),
+            "bare_maps": len(maps), "bare_shapes": shapes(np.asarray(m) for m in maps)}
         results.append(("depth (in render)", bare_depth, with_depth - full))  # the stage's extra time for depth
 
         # --- ground: the segmenter stage vs the bare detector / SAM / CLIPSeg calls -----------------------
@@ -227,15 +251,18 @@ def main() -> None:
             g.parts.part_maps([images[k] for k, _ in texts], [t for _, t in texts])
 
         bare_ground()  # warm-up
-        bare_g = timed(bare_ground, sync)
-        full_g = timed(lambda: run_stage(gstage, data, progress=False), sync)
+        bare_g, _ = timed(bare_ground, sync)
+        full_g, gsummary = timed(lambda: run_stage(gstage, data, progress=False), sync)
+        facts["ground (owlv2-sam)"] = {
+            "n_in": gsummary.n_in, "n_out": gsummary.n_out, "n_rejected": gsummary.n_rejected,
+            "images": len(images), "queries": sum(len(q) for q in queries), "part_texts": len(texts)}
         results.append(("ground (owlv2-sam)", bare_g, full_g))
 
     n = args.images
     print(f"  {'stage':20s} {'bare s':>8s} {'stage s':>8s} {'ratio':>6s} {'bare img/s':>11s} {'stage img/s':>12s}")
     for name, bare_s, stage_s in results:
         print(f"  {name:20s} {bare_s:8.2f} {stage_s:8.2f} {stage_s / bare_s:6.2f} {n / bare_s:11.1f} {n / stage_s:12.1f}")
-    print(json.dumps({name: {"bare_s": round(b, 6), "stage_s": round(s, 6), "ratio": round(s / b, 3)}
+    print(json.dumps({name: {"bare_s": round(b, 6), "stage_s": round(s, 6), "ratio": round(s / b, 3), **facts[name]}
                       for name, b, s in results}))
 
 
