@@ -57,7 +57,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 ORDER = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard", "evaluate", "report")
-CODE = ("pipeline", "stages", "schemas", "prompts", "models")  # what a run reads from the repository
+CODE = ("pipeline", "stages", "schemas", "domain", "dataset", "prompts", "models")  # what a run reads from the repository
 PYTHON = sys.executable
 # Where the subprocesses (and, after main() set it up, this process) import the project from. main() runs on
 # a private copy of the code: a file edited in the working tree during a long run would change the code
