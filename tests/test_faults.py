@@ -1,7 +1,7 @@
-"""Fault injection (the short version of bench/bench_faults.py): a kill, a full disk, an LLM server that dies,
-a CUDA out-of-memory, corrupt chunk files. After each, the stage is rerun and every file it wrote must be
-byte-identical to an uninterrupted run of the same params in another folder, and nothing half-written may
-ever be taken for a finished chunk.
+"""Fault injection (the short version of bench/bench_faults.py, on the same harness, tests/fault_harness.py):
+a kill, a full disk, an LLM server that dies, a CUDA out-of-memory, corrupt chunk files. After each, the
+stage is rerun and every file it wrote must be byte-identical to an uninterrupted run of the same params in
+another folder, and nothing half-written may ever be taken for a finished chunk.
 
 The reference run (24 template scenes, chunks of 4, 96x96 images, the default backends) is built once per
 module, stage by stage, recording every file's sha256 before and after each stage; a trial starts from a
@@ -11,7 +11,6 @@ copy of the files from before its stage.
 from __future__ import annotations
 
 import errno
-import importlib.util
 import json
 import os
 import shutil
@@ -24,15 +23,13 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
+import fault_harness as fh
 from pipeline.config import RunParams, build
 from pipeline.runner import run_stage
 from pipeline.store import ChunkReadError, ChunkStore, StoreWriteError
 from stages import ORDER
 
 ROOT = Path(__file__).resolve().parents[1]
-_spec = importlib.util.spec_from_file_location("bench_faults", ROOT / "bench" / "bench_faults.py")
-bf = sys.modules.setdefault("bench_faults", importlib.util.module_from_spec(_spec))
-_spec.loader.exec_module(bf)
 
 KEY_ENV = "GRASPGEN_FAULTS_KEY"
 
@@ -48,18 +45,18 @@ def code(tmp_path_factory):
     import pipeline.store
     import stages.shard
 
-    snap = bf.snapshot_code(tmp_path_factory.mktemp("code"))
+    snap = fh.snapshot_code(tmp_path_factory.mktemp("code"))
     frozen = functools.partial(pipeline.store.code_version, root=snap)
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(bf, "CODE_ROOT", snap)
+        mp.setattr(fh, "CODE_ROOT", snap)
         mp.setattr(pipeline.stage, "code_version", frozen)
         mp.setattr(stages.shard, "code_version", frozen)
         yield snap
 
 
 @pytest.fixture(scope="module")
-def ref(code, tmp_path_factory) -> "bf.Reference":
-    return bf.build_reference(tmp_path_factory.mktemp("reference") / "run", ORDER, in_process=True,
+def ref(code, tmp_path_factory) -> "fh.Reference":
+    return fh.build_reference(tmp_path_factory.mktemp("reference") / "run", ORDER, in_process=True,
                               num_scenes=24, chunk_size=4, size=96)
 
 
@@ -70,12 +67,12 @@ def _hidden(d: Path) -> list[str]:
 def test_the_reference_run_is_complete_and_consistent(ref):
     # The harness compares against this run; it must be a complete, balanced run whose chunks match their
     # manifests (checked by reading the Parquet files directly).
-    assert ORDER == bf.ORDER
+    assert ORDER == fh.ORDER
     m = json.loads((ref.root / "metrics.json").read_text())
     assert m["accounting"]["scenes"] == 24 and m["accounting"]["complete"]
     for stage in ORDER:
         assert ref.outputs(stage), f"{stage} wrote nothing"
-        assert bf.committed_violations(ref.root, stage) == [], stage
+        assert fh.committed_violations(ref.root, stage) == [], stage
     manifests = [p for p in ref.after["report"] if p.startswith("data/render/chunk-") and p.endswith(".json")]
     assert len(manifests) == 6
     # manifests carry no wall times: they are compared byte for byte
@@ -87,7 +84,7 @@ def test_the_reference_run_is_complete_and_consistent(ref):
 # --- SIGKILL at a random point, then rerun ---------------------------------------------------------------
 
 def _kill_and_rerun(ref, stage, seed, tmp_path):
-    t = bf.sigkill_trial(ref, stage, seed, tmp_path, after_first=(0.0, 0.25))
+    t = fh.sigkill_trial(ref, stage, seed, tmp_path, after_first=(0.0, 0.25))
     assert t.violations == [], f"{t.detail}: committed chunks over missing or partial data: {t.violations}"
     assert t.rerun_rc == 0, t.rerun_err
     assert t.diff == [], f"{t.detail}: the rerun differs from the uninterrupted run: {t.diff[:8]}"
@@ -107,16 +104,16 @@ def test_sigkill_every_other_stage(ref, tmp_path, stage):
 
 def test_committed_violations_sees_a_manifest_over_partial_data(ref, tmp_path):
     # the check the kill trials rely on must itself catch what it looks for
-    bf.copy_state(ref, "render", tmp_path, after=True)
+    fh.copy_state(ref, "render", tmp_path, after=True)
     d = tmp_path / "data" / "render"
-    assert bf.committed_violations(tmp_path, "render") == []
+    assert fh.committed_violations(tmp_path, "render") == []
     p = d / "chunk-00002.parquet"
     p.write_bytes(p.read_bytes()[:-10])
     (d / "chunk-00004.rejects.parquet").unlink()
     m = json.loads((d / "chunk-00003.json").read_text())
     m["n_out"] += 1
     (d / "chunk-00003.json").write_text(json.dumps(m))
-    found = bf.committed_violations(tmp_path, "render")
+    found = fh.committed_violations(tmp_path, "render")
     assert len(found) == 3
     assert any("chunk-00002.parquet" in v for v in found) and any("chunk-00004.rejects" in v for v in found)
     assert any("chunk-00003.parquet has 4 rows, manifest says 5" in v for v in found)
@@ -127,10 +124,10 @@ def test_no_process_of_a_killed_run_outlives_it(ref, tmp_path):
     """SIGKILL of `python -m pipeline run` (the stage's process, not its group): its pool workers must not go
     on writing chunks into the folder a rerun is writing, nor idle forever holding the stage's model."""
     run = tmp_path / "run"
-    bf.copy_state(ref, "render", run)
+    fh.copy_state(ref, "render", run)
     with (run / "params.yaml").open("a") as f:
         f.write("executor:\n  workers: 2\n")  # a pool, whatever the machine's cores
-    proc = subprocess.Popen(bf.stage_cmd("render"), cwd=run, env=bf.cli_env(tmp_path / "tmp"),
+    proc = subprocess.Popen(fh.stage_cmd("render"), cwd=run, env=fh.cli_env(tmp_path / "tmp"),
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         deadline = time.monotonic() + 120
@@ -156,7 +153,7 @@ def test_no_process_of_a_killed_run_outlives_it(ref, tmp_path):
                                         ("replace", "chunk-00001.json")])
 def test_full_disk_stops_naming_stage_and_chunk_and_a_rerun_resumes(ref, tmp_path, monkeypatch, fail, name):
     run = tmp_path / "run"
-    bf.copy_state(ref, "render", run)
+    fh.copy_state(ref, "render", run)
     if fail == "replace":  # the manifest's rename fails (the data files are already in place)
         real = os.replace
 
@@ -167,11 +164,11 @@ def test_full_disk_stops_naming_stage_and_chunk_and_a_rerun_resumes(ref, tmp_pat
 
         monkeypatch.setattr(os, "replace", replace)
         with pytest.raises(StoreWriteError) as info:
-            bf.run_in_process(run, "render")
+            fh.run_in_process(run, "render")
         monkeypatch.setattr(os, "replace", real)
     else:  # the n-th Parquet write runs out of space half-way (chunk 1's outputs, then its rejects)
-        with bf.parquet_writes_fail_at(fail), pytest.raises(StoreWriteError) as info:
-            bf.run_in_process(run, "render")
+        with fh.parquet_writes_fail_at(fail), pytest.raises(StoreWriteError) as info:
+            fh.run_in_process(run, "render")
     exc = info.value
     msg = str(exc)
     assert isinstance(exc, OSError) and exc.errno == errno.ENOSPC
@@ -179,10 +176,10 @@ def test_full_disk_stops_naming_stage_and_chunk_and_a_rerun_resumes(ref, tmp_pat
     d = run / "data" / "render"
     assert ChunkStore(d).chunks() == [0]
     assert _hidden(d) == [], "a temp file was left behind"
-    assert bf.committed_violations(run, "render") == []
-    summary = bf.run_in_process(run, "render")
+    assert fh.committed_violations(run, "render") == []
+    summary = fh.run_in_process(run, "render")
     assert summary.chunks_skipped == 1 and summary.n_in == 24
-    assert bf.differences(run, ref.expected("render")) == []
+    assert fh.differences(run, ref.expected("render")) == []
 
 
 def _mount_tmpfs(path: Path, kb: int) -> bool:
@@ -196,14 +193,14 @@ def test_a_real_full_tmpfs(ref, tmp_path):
     """The same with a real ENOSPC from the kernel: the render chunks go to a tmpfs with room for about half
     of them (skipped where a tmpfs cannot be mounted)."""
     run, mnt = tmp_path / "run", tmp_path / "mnt"
-    bf.copy_state(ref, "render", run)
+    fh.copy_state(ref, "render", run)
     outputs = {p: (ref.root / p).stat().st_size for p in ref.outputs("render") if p.startswith("data/render/")}
     pages = sum(-(-size // 4096) for size in outputs.values())
     mnt.mkdir()
     if not _mount_tmpfs(mnt, 4 * (pages // 2)):
         pytest.skip("cannot mount a tmpfs here (needs root and mount rights)")
     try:
-        stage = bf._stage(run, "render")
+        stage = fh.load_stage(run, "render")
         with pytest.raises(StoreWriteError) as info:
             run_stage(stage, run / "data", mnt / "render", progress=False)
         msg = str(info.value)
@@ -215,7 +212,7 @@ def test_a_real_full_tmpfs(ref, tmp_path):
         assert _hidden(mnt / "render") == []
         assert all(store.verify(k, deep=True) is None for k in done)
         subprocess.run(["mount", "-o", "remount,size=65536k", str(mnt)], check=True)
-        summary = run_stage(bf._stage(run, "render"), run / "data", mnt / "render", progress=False)
+        summary = run_stage(fh.load_stage(run, "render"), run / "data", mnt / "render", progress=False)
         assert summary.chunks_skipped == len(done)
         got = {p.name: p.read_bytes() for p in (mnt / "render").iterdir()}
         want = {Path(p).name: (ref.root / p).read_bytes() for p in outputs}
@@ -331,7 +328,7 @@ def test_cuda_oom_in_a_backend_keeps_finished_chunks_and_a_rerun_gives_the_bytes
     from stages import grasp as grasp_mod
 
     run = tmp_path / "run"
-    bf.copy_state(ref, "grasp", run)
+    fh.copy_state(ref, "grasp", run)
     fail_ids = {r["id"] for r in ChunkStore(run / "data" / "ground").read(2, ["id"]).to_pylist()}
     real = grasp_mod.BACKENDS._factories["grconvnet"]
     monkeypatch.setitem(grasp_mod.BACKENDS._factories, registered_as, lambda cfg: _OOMAt(real(cfg), fail_ids))
@@ -339,27 +336,27 @@ def test_cuda_oom_in_a_backend_keeps_finished_chunks_and_a_rerun_gives_the_bytes
         (run / "params.yaml").write_text((run / "params.yaml").read_text() + f"grasp:\n  backend: {registered_as}\n")
     _OOMAt.calls = []
     with pytest.raises(torch.OutOfMemoryError, match="CUDA out of memory"):
-        bf.run_in_process(run, "grasp")
+        fh.run_in_process(run, "grasp")
     assert ChunkStore(run / "data" / "grasp").chunks() == [0, 1]
-    assert bf.committed_violations(run, "grasp") == []
+    assert fh.committed_violations(run, "grasp") == []
     assert _hidden(run / "data" / "grasp") == []
     # the working backend
     monkeypatch.setitem(grasp_mod.BACKENDS._factories, "grconvnet", real)
     shutil.copyfile(ref.root / "params.yaml", run / "params.yaml")
-    summary = bf.run_in_process(run, "grasp")
+    summary = fh.run_in_process(run, "grasp")
     assert summary.chunks_skipped == (2 if registered_as == "grconvnet" else 0)
-    assert bf.differences(run, ref.expected("grasp")) == []
+    assert fh.differences(run, ref.expected("grasp")) == []
 
 
 # --- corrupt or truncated chunk files ----------------------------------------------------------------------
 
-@pytest.mark.parametrize("how", bf.CORRUPTIONS)
+@pytest.mark.parametrize("how", fh.CORRUPTIONS)
 def test_a_damaged_chunk_is_recomputed_and_the_rerun_ends_byte_identical(ref, tmp_path, monkeypatch, how):
     from stages.filter import FilterStage
 
     run = tmp_path / "run"
-    bf.copy_state(ref, "filter", run, after=True)
-    bf.corrupt_chunk(run / "data" / "filter", 2, how)
+    fh.copy_state(ref, "filter", run, after=True)
+    fh.corrupt_chunk(run / "data" / "filter", 2, how)
     computed = []
     process = FilterStage.process
 
@@ -368,18 +365,18 @@ def test_a_damaged_chunk_is_recomputed_and_the_rerun_ends_byte_identical(ref, tm
         return process(self, rows, ctx)
 
     monkeypatch.setattr(FilterStage, "process", spy)
-    bf.run_in_process(run, "filter")
+    fh.run_in_process(run, "filter")
     assert computed == ([] if how == "stray-temp" else [2])
-    assert bf.differences(run, ref.expected("filter")) == []
+    assert fh.differences(run, ref.expected("filter")) == []
 
 
 def test_reading_a_damaged_upstream_chunk_names_the_file(ref, tmp_path):
     run = tmp_path / "run"
-    bf.copy_state(ref, "filter", run)
+    fh.copy_state(ref, "filter", run)
     bad = run / "data" / "grasp" / "chunk-00001.parquet"
     bad.write_bytes(bad.read_bytes()[:1000])
     with pytest.raises(ChunkReadError, match=r"chunk-00001\.parquet has 1000 bytes.*rerun the 'grasp' stage"):
-        bf.run_in_process(run, "filter")
+        fh.run_in_process(run, "filter")
     bad.write_bytes(b"\0" * 1000 + bad.read_bytes()[1000:])  # wrong bytes, whatever the size: still named
     store = ChunkStore(run / "data" / "grasp")
     with pytest.raises(ChunkReadError, match=r"chunk-00001\.parquet"):
@@ -388,7 +385,7 @@ def test_reading_a_damaged_upstream_chunk_names_the_file(ref, tmp_path):
 
 def test_same_size_damage_is_found_by_the_deep_check(ref, tmp_path):
     """``is_done`` compares sizes only (a stat per file); the sha256 in the manifest catches the rest."""
-    bf.copy_state(ref, "filter", tmp_path, after=True)
+    fh.copy_state(ref, "filter", tmp_path, after=True)
     store = ChunkStore(tmp_path / "data" / "filter")
     p = store.out_path(1)
     data = bytearray(p.read_bytes())
@@ -401,34 +398,34 @@ def test_same_size_damage_is_found_by_the_deep_check(ref, tmp_path):
 
 def test_a_truncated_shard_is_rewritten(ref, tmp_path):
     run = tmp_path / "run"
-    bf.copy_state(ref, "shard", run, after=True)
+    fh.copy_state(ref, "shard", run, after=True)
     shard = sorted((run / "shards").rglob("base-*.parquet"))[0]
     shard.write_bytes(shard.read_bytes()[: shard.stat().st_size // 2])
-    r = subprocess.run(bf.stage_cmd("shard"), cwd=run, env=bf.cli_env(tmp_path / "tmp"), capture_output=True,
+    r = subprocess.run(fh.stage_cmd("shard"), cwd=run, env=fh.cli_env(tmp_path / "tmp"), capture_output=True,
                        text=True, timeout=300)
     assert r.returncode == 0, r.stderr[-2000:]
     assert pq.ParquetFile(shard).metadata.num_rows > 0
-    assert bf.differences(run, ref.expected("shard")) == []
+    assert fh.differences(run, ref.expected("shard")) == []
 
 
 def test_a_stray_shard_temp_file_is_removed(ref, tmp_path):
     run = tmp_path / "run"
-    bf.copy_state(ref, "shard", run)
+    fh.copy_state(ref, "shard", run)
     folder = run / "shards" / "data"  # where the shard files are written (not the stage's chunk folder)
     assert any(p.startswith("shards/data/") and p.endswith(".parquet") for p in ref.outputs("shard"))
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "..tmp-base-00000.parquet.tmp-4242").write_bytes(b"PAR1" + bytes(1000))  # what a kill leaves
-    r = subprocess.run(bf.stage_cmd("shard"), cwd=run, env=bf.cli_env(tmp_path / "tmp"), capture_output=True,
+    r = subprocess.run(fh.stage_cmd("shard"), cwd=run, env=fh.cli_env(tmp_path / "tmp"), capture_output=True,
                        text=True, timeout=300)
     assert r.returncode == 0, r.stderr[-2000:]
-    assert bf.differences(run, ref.expected("shard")) == []
+    assert fh.differences(run, ref.expected("shard")) == []
 
 
 @pytest.mark.slow
 def test_the_bench_script_runs_and_prints_its_table(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "bench" / "bench_faults.py"), "--trials", "1", "--stages",
                         "scenes", "--faults", "sigkill", "--scenes", "8", "--work", str(tmp_path / "w")],
-                       capture_output=True, text=True, timeout=600, env=bf.cli_env())
+                       capture_output=True, text=True, timeout=600, env=fh.cli_env())
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     lines = r.stdout.strip().splitlines()
     assert any(line.split()[:3] == ["sigkill", "scenes", "1"] for line in lines), r.stdout
@@ -438,6 +435,6 @@ def test_the_bench_script_runs_and_prints_its_table(tmp_path):
 
 @pytest.mark.slow
 def test_a_killed_dedup_leaves_no_scratch_behind(ref, tmp_path):
-    t = bf.sigkill_trial(ref, "dedup", 3, tmp_path, after_first=(0.0, 0.0))
+    t = fh.sigkill_trial(ref, "dedup", 3, tmp_path, after_first=(0.0, 0.0))
     assert t.identical  # the bytes are fine; the disk space is not
     assert t.scratch_left == []
