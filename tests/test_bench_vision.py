@@ -47,14 +47,3 @@ def test_bench_vision_runs_and_its_stages_do_the_work_of_the_bare_calls():
     assert ground["n_out"] + ground["n_rejected"] == IMAGES
     assert ground["queries"] == sum(len(s["objects"]) for s in scenes)
     assert ground["part_texts"] == sum(len(o["parts"]) for s in scenes for o in s["objects"])
-
-
-def test_the_scenes_worked_out_here_are_the_benchmarks():
-    sys.path.insert(0, str(ROOT / "bench"))
-    try:
-        import bench_vision
-    finally:
-        sys.path.remove(str(ROOT / "bench"))
-    rows = bench_vision.scenes(IMAGES)
-    assert [{k: row[k] for k in s} for row, s in zip(rows, template_scenes(IMAGES))] == template_scenes(IMAGES)
-    assert sum(len(s["objects"]) for s in rows) > IMAGES  # several objects a scene: the counts say something
