@@ -60,3 +60,14 @@ def test_too_wide_parts_are_skipped():
 def test_params_validated():
     with pytest.raises(ValueError, match="per_part"):
         AntipodalParams(per_part=0)
+
+
+@pytest.mark.parametrize("size", [0, 1, (1 << 20) - 1, 1 << 20, (1 << 20) + 1, 3 << 20])
+def test_file_digest_is_the_sha256_of_the_bytes(tmp_path, size):
+    import hashlib
+
+    from stages.grasp import file_digest
+
+    p = tmp_path / f"w{size}.safetensors"
+    p.write_bytes(np.random.default_rng(size).integers(0, 256, size, dtype=np.uint8).tobytes())
+    assert file_digest(p) == hashlib.sha256(p.read_bytes()).hexdigest()  # read in 1 MiB blocks, same digest

@@ -14,7 +14,6 @@ every object's and part's mask) and returns, per part, grasps with its own quali
 
 from __future__ import annotations
 
-import hashlib
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -30,6 +29,7 @@ from domain.masks import decode_mask
 from pipeline.registry import Registry
 from pipeline.chunk import ChunkContext, Reject
 from pipeline.stage import Stage
+from pipeline.store import file_record
 from stages.grasp.antipodal import AntipodalParams
 from stages.grasp.metric import grasp_success  # noqa: F401  (public: the success rule every evaluation uses)
 
@@ -119,7 +119,8 @@ def weights_path(path: str) -> Path:
 
 @lru_cache(maxsize=8)
 def file_digest(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    """The sha256 of the file's bytes (hex), as a chunk manifest records it (:func:`pipeline.store.file_record`)."""
+    return file_record(path)["sha256"]
 
 
 class NetBackend:
