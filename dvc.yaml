@@ -1,6 +1,6 @@
 # The pipeline DAG. Each stage runs `python -m pipeline run <stage>`, reads only the params keys listed
 # (its section and the globals it declares in `globals_read`),
-# and depends on the code it imports (tests/test_dvc.py checks this file against the stage classes).
+# and depends on the code it imports (tests/pipeline/test_dvc.py checks this file against the stage classes).
 # Chunk directories are `persist: true` (the stages resume by chunk fingerprint themselves) and
 # `cache: false` (they are reproducible intermediates; caching them would double the disk they take).
 stages:
@@ -68,15 +68,6 @@ stages:
     outs:
       - timings.json: {cache: false}
       - report: {cache: false}  # the plots, their tables and preview.png (the top-level plots: below)
-  # Trains the project's grasp net (about 25 minutes on 2 cores). Frozen: `dvc repro` never runs it; the
-  # shipped weights are committed. To retrain: make train-grasp (README, "Training the grasp net").
-  train_grasp:
-    cmd: python -m pipeline --params models/graspnet/train-data.yaml train-grasp
-    frozen: true
-    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/grasp, stages/filter, stages/render, models/graspnet/train-data.yaml, data/train/shards]
-    outs:
-      - models/graspnet/graspnet.safetensors: {cache: false}
-      - models/graspnet/graspnet.json: {cache: false}
 
 # What `dvc plots show` draws (stages/report_plots.py): the report stage's PNG figures as images, and the
 # same numbers from the CSV table beside each figure as Vega-Lite charts. `dvc plots show --json` needs no

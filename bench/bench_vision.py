@@ -15,7 +15,7 @@ samples (prompt fitting, PNG encoding, mask RLEs, rules, Parquet). The ratio sta
 pipeline's overhead; the target is at most 1.10. The last line of output is JSON: per stage the two times
 and their ratio, and what the runs produced (counts and shapes, and for render the largest pixel difference
 between the stage's images and the bare calls' images, which see the same prompts and seeds), so that
-``tests/test_bench_vision.py`` can check the stage and the bare calls did the same work.
+``tests/bench/test_bench_vision.py`` can check the stage and the bare calls did the same work.
 
     python bench/bench_vision.py                 # on a GPU: full size (a few minutes)
     python bench/bench_vision.py --size tiny     # anywhere: tiny models, checks the script runs

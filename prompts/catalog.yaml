@@ -41,9 +41,9 @@
 #   z        optional on any shape: draw order within the object (higher on
 #            top; default 0; ties in list order, later on top)
 # Every part must keep a visible mask of >= ~40 px at the minimum length
-# (tests/test_render_procedural.py checks this).
+# (tests/stages/render/test_render_procedural.py checks this).
 #
-# Text rules (tests/test_template_stats.py checks them): names (and plurals)
+# Text rules (tests/stages/scenes/test_template_stats.py checks them): names (and plurals)
 # are distinct across the catalog; several object types may share an LVIS
 # category (bread knife, paring knife, cleaver: knife). A part, attribute or
 # material never names another catalog object ("keys" of a laptop next to a

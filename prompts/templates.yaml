@@ -13,7 +13,7 @@
 # Agreement: "[sg|pl]" picks the first form when object a (in instructions: the target object) is a
 # singular noun and the second when it is a plural-only noun (scissors, tongs, headphones):
 #   "The {a} [rests|rest] beside the {b}."   "Grasp the {name} at [its|their] {part}."
-# Template text outside the slots must not name catalog objects (tests/test_template_stats.py checks it).
+# Template text outside the slots must not name catalog objects (tests/stages/scenes/test_template_stats.py checks it).
 version: 2
 
 grammar:

@@ -1,7 +1,7 @@
 """Arrow schemas of every intermediate and of the final shard.
 
 How each field decodes (units, coordinate conventions, mask encoding) is documented in
-``schemas/README.md``; keep the two in step (``tests/test_schemas.py`` checks every field is documented).
+``schemas/README.md``; keep the two in step (``tests/schemas/test_schemas.py`` checks every field is documented).
 
 Conventions, fixed once:
 - images: HWC uint8 RGB, stored encoded (PNG in intermediates and shards) as ``struct{bytes, path}``;

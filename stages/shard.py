@@ -169,7 +169,7 @@ def datasets_features() -> dict:
 
 def write_features_file(path: Path = FEATURES_FILE) -> None:
     """Refresh ``schemas/shard_features.json`` (``python -m stages.shard --features``) after a change
-    of :data:`schemas.SHARD`; ``tests/test_shard.py`` checks it against :func:`datasets_features`."""
+    of :data:`schemas.SHARD`; ``tests/stages/shard/test_shard.py`` checks it against :func:`datasets_features`."""
     write_json({"schema": schema_digest(), "features": datasets_features()}, path)
 
 

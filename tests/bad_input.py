@@ -1,4 +1,4 @@
-"""What the bad-input corpus (``tests/test_bad_input_corpus_*.py``, one ``pytest.param`` per kind of bad
+"""What the bad-input corpus (``tests/pipeline/test_bad_input_corpus_*.py``, one ``pytest.param`` per kind of bad
 input, issue 9, part 2) shares: the :class:`Env` a case gets, the hand-written upstream chunks and the reads
 of a stage's outputs and rejects ledger, :func:`run_balanced` (a stage run whose accounting must balance),
 the hand-made scene, render, ground and grasp rows, and the corpus's LLM replies (:func:`reply_text`).
@@ -12,9 +12,9 @@ Data: ``tests/corpus/replies/`` holds LLM replies, fed through the scenes stage'
 local chat-completions server (``tests/chat_server.py``): each is answered to the first request and to the
 repair turn, so the sample is rejected with the reason and both raw replies. Images, masks, grasps,
 checkpoints and params files are made at test time in ``tmp_path``; upstream chunks are written by hand with
-``ChunkStore(...).write`` as in ``tests/test_bad_data.py``.
+``ChunkStore(...).write`` as in ``tests/pipeline/test_bad_data.py``.
 
-    pytest --collect-only -q tests/test_bad_input_corpus_*.py     # the kinds and their count
+    pytest --collect-only -q tests/pipeline/test_bad_input_corpus_*.py     # the kinds and their count
 """
 
 from __future__ import annotations
@@ -96,7 +96,7 @@ def scene_row(sid: str, objects: list[dict], surface: str | None = "a wooden tab
             "backend": "hand", "model": None, "prompt": None, "nearest_id": None, "nearest_score": None}
 
 
-KNIFE = ["handle", "blade"]  # the catalog knife's parts (tests/test_bad_data.py reads them from the catalog too)
+KNIFE = ["handle", "blade"]  # the catalog knife's parts (tests/pipeline/test_bad_data.py reads them from the catalog too)
 
 
 def knife_masks() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -143,7 +143,7 @@ def ground_row(sid: str, obj_mask: np.ndarray, part_masks: list[np.ndarray]) -> 
 
 
 def box_mask() -> np.ndarray:
-    """The 40 x 40 mask of tests/test_bad_data.py: rows 10-19, columns 5-29 (hull centroid (17, 14.5))."""
+    """The 40 x 40 mask of tests/pipeline/test_bad_data.py: rows 10-19, columns 5-29 (hull centroid (17, 14.5))."""
     box = np.zeros((40, 40), bool)
     box[10:20, 5:30] = True
     return box

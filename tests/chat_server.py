@@ -7,7 +7,7 @@ served first, one per request in arrival order (an HTTP status with a body, a de
 body that is not JSON); ``hang_after`` makes every request after the first n wait forever (a server
 that stopped answering, to kill a client mid-chunk). Every request is recorded with its headers.
 
-Faults and keys (tests/test_faults.py, tests/test_secrets.py): ``drop_after`` closes the connection of
+Faults and keys (tests/pipeline/test_faults.py, tests/pipeline/test_secrets.py): ``drop_after`` closes the connection of
 every request after the first n without an answer (a server that crashed mid-batch; set it back to None
 and the server is back); ``die_after`` stops the server itself after n requests (the listening socket
 closes: later connections are refused; start a new ``ChatServer(port=...)`` to bring it back).

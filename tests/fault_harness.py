@@ -1,5 +1,5 @@
 """The fault-injection harness that ``bench/bench_faults.py`` (the long version: many seeded trials and a
-table) and ``tests/test_faults.py`` (the short version) share; the bench's docstring says what each trial does.
+table) and ``tests/pipeline/test_faults.py`` (the short version) share; the bench's docstring says what each trial does.
 
 - a small offline run: :func:`params_text`, and :func:`build_reference`, the uninterrupted run stage by stage
   with every file's sha256 before and after each stage (:class:`Reference`), :func:`copy_state` to start a
@@ -40,7 +40,7 @@ ORDER = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "sha
 CODE = ("pipeline", "stages", "schemas", "domain", "dataset", "prompts", "models")  # what a run reads from the repository
 PYTHON = sys.executable
 # Where the subprocesses (and, once a caller set it up, this process) import the project from. The bench and
-# tests/test_faults.py point it at a private copy (snapshot_code): a file edited in the working tree during a
+# tests/pipeline/test_faults.py point it at a private copy (snapshot_code): a file edited in the working tree during a
 # long run would change the code fingerprints between the reference and a trial, and with them the bytes.
 CODE_ROOT = ROOT
 

@@ -3,7 +3,7 @@ backend runs through its real ``from_pretrained`` path offline (DESIGN.md sectio
 pipeline, a DPT depth model, OWLv2 / Grounding DINO / SAM / CLIPSeg, and CLIP.
 
 The tests build them in temporary folders; ``python tests/tiny_models.py DIR`` writes them all to DIR
-and prints the params that switch the whole DAG to them (tests/test_dag_models.py runs that through
+and prints the params that switch the whole DAG to them (tests/pipeline/test_dag_models.py runs that through
 ``dvc repro``).
 """
 

@@ -1,5 +1,5 @@
 """Masks, grasps and the two-implementation check shared by the tests of the torque surrogate T~
-(``tests/test_torque_*.py``; the code: ``stages/filter/torque/``).
+(``tests/stages/filter/torque/test_*.py``; the code: ``stages/filter/torque/``).
 
 Geometry reminders: points are (x = column, y = row) pixel coordinates; a mask with rows r0..r1 and
 columns c0..c1 set has the hull [c0, c1] x [r0, r1] (pixel centres, no half-pixel offset).  shapely

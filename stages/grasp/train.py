@@ -1,4 +1,4 @@
-"""Training the project's grasp net: ``python -m pipeline train-grasp`` (and the ``train_grasp`` DVC stage).
+"""Training the project's grasp net: ``python -m pipeline train-grasp`` (``make train-grasp``; not a DVC stage).
 
 Data: the base split of a set of shards. Every object and part gets its teacher grasps
 (:mod:`stages.grasp.teacher`: cleaned T~-positive antipodal grasps on the true masks); objects without

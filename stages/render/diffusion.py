@@ -21,7 +21,7 @@ Rules (params under ``render.diffusers``, :class:`stages.render.config.Diffusers
 - **Batches.** Float kernels are not batch-size invariant (measured here on the CPU: a batch of 3 and a
   batch of 1 differ by ~1e-6 after the first convolution; GPU libraries also choose kernels by shape), but
   for a fixed batch shape a sample's result does not depend on the other samples or its position
-  (tests/test_render_diffusers.py). So every pipeline call gets exactly ``batch_size`` prompts, a short batch
+  (tests/stages/render/test_render_diffusers.py). So every pipeline call gets exactly ``batch_size`` prompts, a short batch
   padded with copies of its last sample (their images are dropped): the same id gives the same bytes in
   any batch composition (a resumed chunk, ``--ids``, ``--limit``); ``batch_size`` itself is part of the
   params that decide the bytes. A CUDA out-of-memory error is not retried (a smaller batch would change

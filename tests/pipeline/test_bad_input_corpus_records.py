@@ -2,7 +2,7 @@
 ground stage must reject, checkpoints the grasp stage must refuse and grasps the filter must drop, each given
 straight to its stage as a hand-written upstream chunk (see ``tests/bad_input.py``).
 
-    pytest --collect-only -q tests/test_bad_input_corpus_records.py     # the kinds and their count
+    pytest --collect-only -q tests/pipeline/test_bad_input_corpus_records.py     # the kinds and their count
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@
   compressed, so a key in a rejects ledger would not show in the raw bytes).
 - ``python -m pipeline convert-weights IN OUT`` refuses every pickle without ``--trust-pickle``, and with it
   refuses any pickle that names a global outside the GR-ConvNet allow-list, naming that global, before
-  anything runs (tests/test_weights.py covers the unpickler in-process; these go through the command line).
+  anything runs (tests/stages/grasp/test_weights.py covers the unpickler in-process; these go through the command line).
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ import torch
 from chat_server import Answer, ChatServer
 from pipeline.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ENV = "GRASPGEN_SECRETS_TEST_KEY"
 KEY = "sk-live-" + secrets.token_hex(20)  # random per session: found only if it leaked from this run
 

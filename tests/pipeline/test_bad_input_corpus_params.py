@@ -2,7 +2,7 @@
 out-of-range value or a wrong type in every section and in the globals, or a file that is not YAML, must exit
 with code 2 and an error naming the key (see ``tests/bad_input.py``).
 
-    pytest --collect-only -q tests/test_bad_input_corpus_params.py     # the kinds and their count
+    pytest --collect-only -q tests/pipeline/test_bad_input_corpus_params.py     # the kinds and their count
 """
 
 from __future__ import annotations

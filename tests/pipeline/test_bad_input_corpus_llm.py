@@ -2,7 +2,7 @@
 to the scenes stage's ``openai`` backend, as the answer to the first request and to the repair turn, and must
 end in a reject of the scenes ledger with its reason and both raw replies (see ``tests/bad_input.py``).
 
-    pytest --collect-only -q tests/test_bad_input_corpus_llm.py     # the kinds and their count
+    pytest --collect-only -q tests/pipeline/test_bad_input_corpus_llm.py     # the kinds and their count
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 IMAGES, BATCH, SIZE = 4, 2, 64  # --images, --batch, and the tiny models' render size
 
 

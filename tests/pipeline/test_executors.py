@@ -220,7 +220,7 @@ def test_a_killed_pool_run_leaves_no_workers_and_resumes_to_the_serial_bytes(tmp
     import sys
     import time
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     params = tmp_path / "params.yaml"
     params.write_text("seed: 2\nchunk_size: 2\nscenes: {num_scenes: 24}\nrender: {width: 192, height: 192}\n"
                       "executor: {workers: 2}\n")
@@ -274,7 +274,7 @@ def test_preload_imports_what_a_chunk_needs_and_builds_nothing(backend, imported
         "stage_blob(stage)  # still sendable: preload sets nothing up\n"
         "print(json.dumps([before, {m: m in sys.modules for m in before}, stage._ready]))\n"
     )
-    r = subprocess.run([sys.executable, "-c", code], cwd=Path(__file__).resolve().parents[1], capture_output=True,
+    r = subprocess.run([sys.executable, "-c", code], cwd=Path(__file__).resolve().parents[2], capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 0, r.stderr[-2000:]
     before, after, ready = json.loads(r.stdout.strip().splitlines()[-1])

@@ -29,7 +29,7 @@ from pipeline.runner import run_stage
 from pipeline.store import ChunkReadError, ChunkStore, StoreWriteError
 from stages import ORDER
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 KEY_ENV = "GRASPGEN_FAULTS_KEY"
 

@@ -7,7 +7,7 @@ import pytest
 
 from pipeline.config import ConfigError, build, check_sections, load_params, require, run_params
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @dataclass(frozen=True)
@@ -157,7 +157,7 @@ def test_outside_the_environment_the_cli_says_how_to_run():
     import sys
     from pathlib import Path
 
-    r = subprocess.run([sys.executable, "-S", "-m", "pipeline", "check"], cwd=Path(__file__).resolve().parents[1],
+    r = subprocess.run([sys.executable, "-S", "-m", "pipeline", "check"], cwd=Path(__file__).resolve().parents[2],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "not the project's environment" in r.stderr and "make repro" in r.stderr
     assert "Traceback" not in r.stderr

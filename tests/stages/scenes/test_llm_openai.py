@@ -23,7 +23,7 @@ from stages.scenes import ScenesConfig, ScenesStage
 from stages.scenes.llm import PromptSet, Request
 from stages.scenes.openai_chat import LLMUnavailable, OpenAIChat, OpenAIParams, RequestCache
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 KEY = "sk-test-PLANTED-4f9c2e7a1b"  # must never reach a file
 ENV = "GRASPGEN_TEST_KEY"
 

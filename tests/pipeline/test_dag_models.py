@@ -16,15 +16,14 @@ import yaml
 
 from tiny_models import dag_params
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.slow
 
 
 def test_dvc_repro_runs_the_dag_on_tiny_models_to_shards(tmp_path):
     repo = tmp_path / "repo"
     repo.mkdir()
-    for item in ("pipeline", "stages", "schemas", "domain", "dataset", "prompts", "models", "dvc.yaml", "dvc.lock"):  # the lock: the frozen
-        # train_grasp stage is skipped by its recorded state, as in a fresh clone (its training data is not here)
+    for item in ("pipeline", "stages", "schemas", "domain", "dataset", "prompts", "models", "dvc.yaml", "dvc.lock"):
         src = ROOT / item
         (shutil.copytree if src.is_dir() else shutil.copy)(src, repo / item)
     params = yaml.safe_load((ROOT / "params.yaml").read_text())

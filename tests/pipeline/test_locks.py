@@ -15,7 +15,7 @@ import pytest
 from pipeline.cli import main
 from pipeline.locks import WorkspaceBusy, workspace_lock
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 HOLD = """
 import sys, time

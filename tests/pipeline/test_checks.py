@@ -14,7 +14,7 @@ from pipeline.config import load_params
 from pipeline.runner import make_stage
 from stages import ORDER, get_stage
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def configs(**changes):

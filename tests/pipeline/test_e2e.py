@@ -20,7 +20,7 @@ from pipeline.cli import main
 from domain.masks import decode_mask
 from stages import ORDER
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.slow
 
 

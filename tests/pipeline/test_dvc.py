@@ -7,21 +7,22 @@ import yaml
 from pipeline.runner import CORE_CODE
 from stages import ORDER, get_stage
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 DVC = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
 
 
 def test_every_stage_is_in_the_dag_in_order():
-    assert list(DVC) == [*ORDER, "train_grasp"]
+    assert list(DVC) == list(ORDER)
 
 
-def test_training_stage_is_frozen_and_produces_the_weights_the_grasp_stage_reads():
-    train = DVC["train_grasp"]
-    assert train["frozen"] is True  # dvc repro never retrains; the weights are committed
+def test_training_is_out_of_the_dag_and_the_weights_it_wrote_are_a_plain_dep():
+    # dvc repro (and repro -f) never retrains: training is a Make target, the weights are committed files
     weights = "models/graspnet/graspnet.safetensors"
-    assert {weights: {"cache": False}} in train["outs"]
+    assert not any("train-grasp" in entry["cmd"] for entry in DVC.values())
+    assert not any(weights in (o if isinstance(o, str) else next(iter(o))) for e in DVC.values() for o in e.get("outs", []))
     assert weights in DVC["grasp"]["deps"] and weights in DVC["evaluate"]["deps"]
-    assert train["cmd"] == "python -m pipeline --params models/graspnet/train-data.yaml train-grasp"
+    make = (ROOT / "Makefile").read_text()
+    assert "-m pipeline --params $(TRAIN_PARAMS) train-grasp" in make and "TRAIN_PARAMS := models/graspnet/train-data.yaml" in make
 
 
 def test_cmd_params_and_deps_match_the_stage_declarations():

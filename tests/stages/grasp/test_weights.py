@@ -28,7 +28,7 @@ from stages.grasp.weights import (
     load_pickled_module,
 )
 
-RELEASE = (Path(__file__).resolve().parents[2] / "shared" / "models" / "grconvnet3-cornell-rgbd-ch16"
+RELEASE = (Path(__file__).resolve().parents[4] / "shared" / "models" / "grconvnet3-cornell-rgbd-ch16"
            / "epoch_20_iou_0.97")
 needs_release = pytest.mark.skipif(not RELEASE.is_file(), reason=f"GR-ConvNet release checkpoint absent ({RELEASE})")
 

@@ -16,7 +16,7 @@ import pytest
 
 from pipeline.cli import main
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 pytestmark = pytest.mark.slow
 
 TINY_TRAIN = ("train_grasp:\n  steps: 6\n  epoch_steps: 2\n  batch_size: 4\n  input_size: 32\n  channel_size: 4\n"

@@ -13,7 +13,7 @@ from stages.report import Grasps, ReportConfig, language_stats
 from stages.report_plots import (per_group_table, plot_tables, rejects_table, split_table, table_csv,
                                  torque_table, vocabulary_table, description_words_table, write_plots)
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 
 
 def test_description_words_table_counts_scenes_per_ten_word_bin():

@@ -3,7 +3,7 @@
 copies of those shards with an older schema version or layout, which export must refuse (see
 ``tests/bad_input.py``).
 
-    pytest --collect-only -q tests/test_bad_input_corpus_dag.py     # the kinds and their count
+    pytest --collect-only -q tests/pipeline/test_bad_input_corpus_dag.py     # the kinds and their count
 """
 
 from __future__ import annotations

@@ -16,8 +16,8 @@ from stages.scenes import MAX_OBJECTS, SceneError, ScenesConfig, validate_scene
 from stages.scenes.reply import REASONS, SCHEMA_PATH, ReplyLimits, parse_reply, reply_errors, reply_schema
 from stages.scenes.template import TemplateBackend
 
-DATA = Path(__file__).resolve().parent / "data" / "replies"
-SMALL_MODELS = Path(__file__).resolve().parents[1].parent / "shared" / "llm-replies" / "small-models.jsonl"
+DATA = Path(__file__).resolve().parents[2] / "data" / "replies"
+SMALL_MODELS = Path(__file__).resolve().parents[3].parent / "shared" / "llm-replies" / "small-models.jsonl"
 
 GOOD = [json.loads(line) for line in (DATA / "good.jsonl").read_text().splitlines() if line.strip()]
 SMALL = ([json.loads(line) for line in SMALL_MODELS.read_text().splitlines() if line.strip()]
