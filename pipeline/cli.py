@@ -27,16 +27,16 @@ from schemas import SchemaVersionError
 
 
 def _threads() -> None:
-    # Two threads under load ran 3-25x slower than one on the 2-core machines this is developed on.
+    """One thread a process unless the caller says otherwise: two threads under load ran 3-25x slower than
+    one on the 2-core machines this is developed on. torch reads ``OMP_NUM_THREADS`` when it is first
+    imported (a model stage's setup, or its preload before a fork), so it is not imported here: a stage
+    without a model does not pay the seconds of its import. Where it is imported already, it is told."""
     n = os.environ.setdefault("OMP_NUM_THREADS", "1")
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
     os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
-    try:
-        import torch
-
+    torch = sys.modules.get("torch")
+    if torch is not None:
         torch.set_num_threads(int(n))
-    except ImportError:
-        pass
 
 
 def _cross_check(configs: dict, source: str) -> None:

@@ -209,7 +209,10 @@ class ChunkStore:
 
     def _read(self, k: int, path: Path, columns: Sequence[str] | None) -> pa.Table:
         try:
-            return pq.read_table(path, columns=list(columns) if columns else None)
+            # one file, read as one: ParquetFile skips the dataset discovery of pq.read_table (about 1 ms a
+            # read); the same table
+            with pq.ParquetFile(path) as f:
+                return f.read(columns=list(columns) if columns else None)
         except FileNotFoundError as exc:  # stays a FileNotFoundError (the command line reports those plainly)
             raise FileNotFoundError(errno.ENOENT, f"{self.root.name} chunk {k}: {path} is missing; rerun the "
                                     f"'{self.root.name}' stage to recompute it") from exc
