@@ -30,7 +30,7 @@ stages:
       - data/ground: {persist: true, cache: false}
   grasp:
     cmd: python -m pipeline run grasp
-    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/grasp, stages/filter, stages/render, models/graspnet/graspnet.safetensors, data/ground, data/render]
+    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/grasp, graspnet, stages/filter, stages/render, models/graspnet/graspnet.safetensors, data/ground, data/render]
     params: [seed, grasp]
     outs:
       - data/grasp: {persist: true, cache: false}
@@ -55,7 +55,7 @@ stages:
       - data/shard: {persist: true, cache: false}
   evaluate:
     cmd: python -m pipeline run evaluate
-    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/evaluate.py, stages/grasp, stages/filter, stages/render, models/graspnet/graspnet.safetensors, shards, data/shard]
+    deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/evaluate.py, stages/grasp, graspnet, stages/filter, stages/render, models/graspnet/graspnet.safetensors, shards, data/shard]
     params: [seed, evaluate, grasp, filter]
     outs:
       - data/evaluate: {cache: false}

@@ -18,7 +18,7 @@ import time
 
 import torch
 
-from stages.grasp.netspec import NetSpec
+from graspnet.netspec import NetSpec
 
 NETS = {
     "graspnet (grconvnet3 c16, 96 px, rgb+mask+parts)": NetSpec(inputs=("rgb", "mask", "parts")),
@@ -39,7 +39,7 @@ def _time(fn, repeats: int, sync=lambda: None) -> float:
 
 
 def bench(device: str, repeats: int, batch: int, train_batch: int) -> None:
-    from stages.grasp.train import grasp_loss
+    from graspnet.train import grasp_loss
 
     sync = torch.cuda.synchronize if device == "cuda" else (lambda: None)
     for name, spec in NETS.items():

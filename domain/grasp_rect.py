@@ -1,7 +1,7 @@
 """Grasp-rectangle geometry: closing segments and corner points of grasps ``(cx, cy, w, h, theta)``.
 
 The grasp -> points conversion that the torque surrogate (:mod:`stages.filter.torque`), the ownership
-check (:mod:`stages.filter.cleaning`), the grasp-map encoder (:mod:`stages.grasp.decode`) and the
+check (:mod:`stages.filter.cleaning`), the grasp-map encoder (:mod:`graspnet.decode`) and the
 rectangle metric (:mod:`stages.grasp.metric`) share, so that all of them see bit-identical points.
 
 Public API: :func:`closing_segments` (the grasp -> segment conversion), :func:`grasp_corners` (the

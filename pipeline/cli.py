@@ -124,7 +124,7 @@ def _known_failure(exc: BaseException) -> str | None:
     from pipeline.store import ChunkReadError, StoreWriteError
 
     known: list[type] = [StoreWriteError, ChunkReadError]
-    for module, name in (("stages.scenes.openai_chat", "LLMUnavailable"), ("stages.grasp.weights", "WeightsError"),
+    for module, name in (("stages.scenes.openai_chat", "LLMUnavailable"), ("graspnet.weights", "WeightsError"),
                          ("torch", "OutOfMemoryError")):
         cls = getattr(sys.modules.get(module), name, None)
         if cls is not None:
@@ -146,7 +146,7 @@ def _section(params: dict, name: str, cls, source: str, overrides: dict | None =
 
 def _train_grasp(args: argparse.Namespace, params: dict) -> int:
     from stages import get_stage
-    from stages.grasp.predict import JawRule
+    from graspnet.predict import JawRule
     from stages.grasp.train import TrainConfig, train
 
     run = make_stage(get_stage("grasp"), params, source=args.params)
@@ -211,7 +211,7 @@ def _preview(args: argparse.Namespace, params: dict) -> int:
 
 
 def _convert_weights(args: argparse.Namespace) -> int:
-    from stages.grasp.weights import WeightsError, convert_weights, spec_from_json
+    from graspnet.weights import WeightsError, convert_weights, spec_from_json
 
     try:
         spec = spec_from_json(args.spec) if args.spec else None

@@ -138,7 +138,8 @@ class EvaluateStage(SinkStage):
     sources = ("shard",)
     config_cls = EvaluateConfig
     spread_outputs = True
-    code = ("stages/__init__.py", "stages/evaluate.py", "dataset", "stages/grasp", "stages/filter", "stages/render")
+    code = ("stages/__init__.py", "stages/evaluate.py", "dataset", "stages/grasp", "graspnet", "stages/filter",
+            "stages/render")
 
     @property
     def uses_model(self) -> bool:

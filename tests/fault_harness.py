@@ -37,7 +37,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 ORDER = ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard", "evaluate", "report")
-CODE = ("pipeline", "stages", "schemas", "domain", "dataset", "prompts", "models")  # what a run reads from the repository
+CODE = ("pipeline", "stages", "schemas", "domain", "dataset", "graspnet", "prompts", "models")  # what a run reads from the repository
 PYTHON = sys.executable
 # Where the subprocesses (and, once a caller set it up, this process) import the project from. The bench and
 # tests/pipeline/test_faults.py point it at a private copy (snapshot_code): a file edited in the working tree during a

@@ -6,7 +6,7 @@ every object's and part's mask) and returns, per part, grasps with its own quali
 
 - ``grconvnet`` (default) and ``ggcnn``: a generative grasp net from a safetensors file
   (``grasp.net.weights``; by default the project's own net, ``models/graspnet/``), run on a crop around
-  each object with the part as the target (:mod:`stages.grasp.predict`); the ``per_part`` best points
+  each object with the part as the target (:mod:`graspnet.predict`); the ``per_part`` best points
   of its quality map inside the part, ``min_distance`` apart, become the candidates;
 - ``antipodal``: the offline geometric proposer on each part mask (:mod:`stages.grasp.antipodal`), which
   is also the teacher the shipped net learned from (:mod:`stages.grasp.teacher`).
@@ -30,13 +30,14 @@ from pipeline.registry import Registry
 from pipeline.chunk import ChunkContext, Reject
 from pipeline.stage import Stage
 from pipeline.store import file_record
+from graspnet.build import ARCHS
 from stages.grasp.antipodal import AntipodalParams
 from stages.grasp.metric import grasp_success  # noqa: F401  (public: the success rule every evaluation uses)
 
 BACKENDS = Registry("grasp")
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_WEIGHTS = "models/graspnet/graspnet.safetensors"
-BACKEND_OF_ARCH = {"grconvnet3": "grconvnet", "ggcnn": "ggcnn"}
+BACKEND_OF_ARCH = {arch: a.backend for arch, a in ARCHS.items()}  # one backend per net architecture
 
 
 @dataclass(frozen=True)
@@ -124,11 +125,11 @@ def file_digest(path: Path) -> str:
 
 
 class NetBackend:
-    """A GR-ConvNet or GG-CNN from safetensors (:func:`stages.grasp.weights.load_net`)."""
+    """A GR-ConvNet or GG-CNN from safetensors (:func:`graspnet.weights.load_net`)."""
 
     def __init__(self, config: GraspConfig, arch: str):
-        from stages.grasp.predict import JawRule, NetPredictor
-        from stages.grasp.weights import load_net
+        from graspnet.predict import JawRule, NetPredictor
+        from graspnet.weights import load_net
 
         p = config.net
         path = weights_path(p.weights)
@@ -145,7 +146,7 @@ class NetBackend:
                                       average_sigma=p.average_sigma)
 
     def propose_scene(self, scene, rng):
-        from stages.grasp.predict import Target
+        from graspnet.predict import Target
 
         keys, targets = [], []
         for o in scene.objects:
@@ -161,14 +162,15 @@ def _antipodal(config: GraspConfig):
     return AntipodalBackend(config)
 
 
-@BACKENDS.register("grconvnet")
-def _grconvnet(config: GraspConfig):
-    return NetBackend(config, "grconvnet3")
+def _net_factory(arch: str):
+    def factory(config: GraspConfig):
+        return NetBackend(config, arch)
+
+    return factory
 
 
-@BACKENDS.register("ggcnn")
-def _ggcnn(config: GraspConfig):
-    return NetBackend(config, "ggcnn")
+for _arch, _backend in BACKEND_OF_ARCH.items():  # grconvnet (grconvnet3), ggcnn: graspnet.build.ARCHS
+    BACKENDS.register(_backend)(_net_factory(_arch))
 
 
 def scene_input(row: dict, render: dict | None) -> SceneInput:
@@ -187,13 +189,13 @@ def scene_input(row: dict, render: dict | None) -> SceneInput:
 
 class GraspStage(Stage):
     name = "grasp"
-    model_backends = frozenset({"grconvnet", "ggcnn"})  # Ray: actors that hold the net
+    model_backends = frozenset(BACKEND_OF_ARCH.values())  # Ray: actors that hold the net (grconvnet, ggcnn)
     globals_read = ("seed",)
     upstream = "ground"
     reads = ("render",)
     config_cls = GraspConfig
     schema = schemas.GRASP
-    code = ("stages/__init__.py", "stages/grasp", "dataset", "stages/filter", "stages/render")
+    code = ("stages/__init__.py", "stages/grasp", "graspnet", "dataset", "stages/filter", "stages/render")
     backends = BACKENDS
 
     def identity(self) -> dict:
@@ -206,8 +208,8 @@ class GraspStage(Stage):
     def preload(self) -> None:
         super().preload()
         if self.uses_model:
-            import stages.grasp.predict  # noqa: F401  (with the net: safetensors, scipy)
-            import stages.grasp.weights  # noqa: F401
+            import graspnet.predict  # noqa: F401  (with the net: safetensors, scipy)
+            import graspnet.weights  # noqa: F401
         else:
             import stages.grasp.antipodal  # noqa: F401
 

@@ -18,7 +18,7 @@ reference protocol's single top grasp, but matched against any object.
 Methods:
 
 - a net (any safetensors with a NetSpec): the best grasp of its quality map inside the object's mask,
-  on a crop around the object (:class:`stages.grasp.predict.NetPredictor`);
+  on a crop around the object (:class:`graspnet.predict.NetPredictor`);
 - ``min_area_rect``: across the short side of the object mask's minimum-area rectangle, at its centre
   (:func:`stages.grasp.baselines.min_area_rect_grasp`); no confidence, so its scene-level grasp is that of
   the largest object;
@@ -247,8 +247,8 @@ def format_table(result: dict) -> str:
 def load_methods(weights: Iterable[str | Path], antipodal: AntipodalParams, seed: int, baselines: bool = True,
                  jaw=None) -> dict[str, Method]:
     """Methods for ``evaluate``: one per weights file (named after it), then the two baselines."""
-    from stages.grasp.predict import JawRule, NetPredictor
-    from stages.grasp.weights import load_net
+    from graspnet.predict import JawRule, NetPredictor
+    from graspnet.weights import load_net
 
     jaw = jaw or JawRule(antipodal.jaw_ratio, antipodal.min_jaw, antipodal.max_jaw)
     methods: dict[str, Method] = {}

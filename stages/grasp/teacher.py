@@ -38,7 +38,7 @@ class TargetObject:
 
     def target(self, part: TargetPart | None = None):
         """The net's target: this object, or one of its parts, in the object's context."""
-        from stages.grasp.predict import Target
+        from graspnet.predict import Target
 
         return Target(self.mask if part is None else part.mask, self.bbox,
                       [(p.part_index, p.mask) for p in self.parts])

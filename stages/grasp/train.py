@@ -1,5 +1,9 @@
 """Training the project's grasp net: ``python -m pipeline train-grasp`` (``make train-grasp``; not a DVC stage).
 
+The run lives here, beside the grasp stage, because its labels and validation are the stage's (the
+teacher, :mod:`stages.grasp.teacher`, and the metric); the net side of it (one augmented example, the
+loss, writing the weights) is :mod:`graspnet.train`.
+
 Data: the base split of a set of shards. Every object and part gets its teacher grasps
 (:mod:`stages.grasp.teacher`: cleaned T~-positive antipodal grasps on the true masks); objects without
 one are skipped. A share ``val_fraction`` of the base images (chosen by a hash of the sample id, so the
@@ -7,10 +11,10 @@ choice does not depend on the order or number of shards) is held out for validat
 
 A training example is one target: with probability ``part_targets`` a part (its mask is the target
 channel, its teacher grasps the labels), else a whole object (its mask, all its parts' teacher grasps).
-The crop is cut around the object's box (:func:`stages.grasp.predict.frame_for`), turned by a random
+The crop is cut around the object's box (:func:`graspnet.predict.frame_for`), turned by a random
 angle, shifted by up to ``jitter`` of its side and zoomed by up to ``exp(+-zoom)``; the labels go through
-the same frame (:meth:`stages.grasp.geometry.CropFrame.to_crop`) and become maps
-(:func:`stages.grasp.decode.draw_grasp_maps`).
+the same frame (:meth:`graspnet.geometry.CropFrame.to_crop`) and become maps
+(:func:`graspnet.decode.draw_grasp_maps`).
 
 Labels are denser than the teacher the evaluation scores against: the training images' teacher runs the
 antipodal proposer with ``teacher_per_part`` candidates per part (the ``grasp.antipodal`` settings
@@ -43,9 +47,9 @@ import numpy as np
 
 from pipeline.config import FieldError, require
 from pipeline.store import fingerprint, write_json
-from stages.grasp.decode import draw_grasp_maps
-from stages.grasp.netspec import NetSpec
-from stages.grasp.predict import JawRule, NetPredictor, crop_input, frame_for
+from graspnet.netspec import NetSpec
+from graspnet.predict import JawRule, NetPredictor
+from graspnet.train import grasp_loss, make_example, save_weights
 from stages.grasp.teacher import SceneTargets, scene_targets
 
 
@@ -135,45 +139,6 @@ def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter
     return ds
 
 
-def make_example(scene: SceneTargets, rng: np.random.Generator, spec: NetSpec, config: TrainConfig):
-    """One augmented training example: (C, N, N) input and (5, N, N) targets: q, cos, sin, width and the
-    target mask in the crop."""
-    obj = scene.objects[int(rng.integers(len(scene.objects)))]
-    parts = [p for p in obj.parts if len(p.teacher)]
-    if parts and rng.random() < config.part_targets:
-        part = parts[int(rng.integers(len(parts)))]
-        target, teacher = obj.target(part), part.teacher
-    else:
-        target, teacher = obj.target(), obj.teacher
-    x0, y0, x1, y1 = obj.bbox
-    side = max(x1 - x0, y1 - y0)
-    angle = float(rng.uniform(0.0, 360.0)) if config.rotate else 0.0
-    jitter = tuple(float(v) for v in rng.uniform(-config.jitter, config.jitter, size=2) * side)
-    zoom = float(np.exp(rng.uniform(-config.zoom, config.zoom)))
-    frame = frame_for(spec, obj.bbox, angle_deg=angle, jitter_xy=jitter, zoom=zoom)
-    x, crop_mask = crop_input(spec, frame, scene.image, scene.depth_mm, target)
-    maps = np.stack(draw_grasp_maps(frame.to_crop(teacher), spec.input_size, spec.width_scale)
-                    + (crop_mask.astype(np.float32),))
-    return x, maps
-
-
-def grasp_loss(pred, target):
-    """Balanced BCE on the quality logits inside the target mask, smooth L1 on cos, sin and width where
-    the target has a grasp. ``target``: (B, 5, N, N) from :func:`make_example`. Returns (total, q part)."""
-    import torch.nn.functional as F
-
-    q, c, s, w = pred
-    pos = target[:, 0:1]
-    inside = target[:, 4:5]
-    neg = inside * (1.0 - pos)
-    bce = F.binary_cross_entropy_with_logits(q, pos, reduction="none")
-    lq = 0.5 * (bce * pos).sum() / pos.sum().clamp(min=1.0) + 0.5 * (bce * neg).sum() / neg.sum().clamp(min=1.0)
-    n = pos.sum().clamp(min=1.0)
-    rest = sum((F.smooth_l1_loss(p, target[:, k:k + 1], reduction="none") * pos).sum() / n
-               for k, p in ((1, c), (2, s), (3, w)))
-    return lq + rest, lq
-
-
 def validate(net, spec: NetSpec, scenes: list[SceneTargets], max_objects: int, jaw: JawRule) -> dict:
     """Success of the net's top grasp on each held-out object (object mask as the target)."""
     from stages.grasp.metric import grasp_success
@@ -199,19 +164,6 @@ def _save_checkpoint(path: Path, state: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp")
     torch.save(state, tmp)
-    os.replace(tmp, path)
-
-
-def save_weights(net, spec: NetSpec, path: Path) -> None:
-    """The state dict as safetensors with the spec as its metadata, written atomically (same bytes for the
-    same weights)."""
-    from safetensors.torch import save_file
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tensors = {k: v.detach().contiguous().clone() for k, v in net.state_dict().items()}
-    tmp = path.with_name(f".{path.name}.tmp")
-    save_file(tensors, str(tmp), metadata=spec.to_metadata())
     os.replace(tmp, path)
 
 

@@ -26,8 +26,8 @@ from pipeline.runner import AccountingError, run_stage
 from pipeline.store import ChunkStore
 from stages.filter import FilterConfig, FilterStage
 from stages.grasp import GraspConfig, GraspStage, NetParams
-from stages.grasp.netspec import NetSpec
-from stages.grasp.weights import WeightsError
+from graspnet.netspec import NetSpec
+from graspnet.weights import WeightsError
 from stages.ground import GroundConfig, GroundStage
 from stages.render import RenderConfig, RenderStage
 

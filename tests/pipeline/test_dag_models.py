@@ -23,7 +23,7 @@ pytestmark = pytest.mark.slow
 def test_dvc_repro_runs_the_dag_on_tiny_models_to_shards(tmp_path):
     repo = tmp_path / "repo"
     repo.mkdir()
-    for item in ("pipeline", "stages", "schemas", "domain", "dataset", "prompts", "models", "dvc.yaml", "dvc.lock"):
+    for item in ("pipeline", "stages", "schemas", "domain", "dataset", "graspnet", "prompts", "models", "dvc.yaml", "dvc.lock"):
         src = ROOT / item
         (shutil.copytree if src.is_dir() else shutil.copy)(src, repo / item)
     params = yaml.safe_load((ROOT / "params.yaml").read_text())

@@ -37,7 +37,7 @@ def test_dvc_import_and_get_bring_the_shards_to_a_training_repo(tmp_path):
     # the producer: a clone of the project with a small run, its shards pushed to a local remote
     project = tmp_path / "project"
     project.mkdir()
-    for item in ("pipeline", "stages", "schemas", "domain", "dataset", "prompts", "models", "dvc.yaml", "dvc.lock", ".gitignore", ".dvcignore"):
+    for item in ("pipeline", "stages", "schemas", "domain", "dataset", "graspnet", "prompts", "models", "dvc.yaml", "dvc.lock", ".gitignore", ".dvcignore"):
         src = ROOT / item
         (shutil.copytree if src.is_dir() else shutil.copy)(src, project / item,
                                                           **({"ignore": shutil.ignore_patterns("__pycache__")}

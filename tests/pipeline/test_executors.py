@@ -255,7 +255,7 @@ def test_a_killed_pool_run_leaves_no_workers_and_resumes_to_the_serial_bytes(tmp
 
 
 @pytest.mark.parametrize("backend, imported, absent", [
-    ("grconvnet", ["torch", "stages.grasp.predict", "pandas"], []),
+    ("grconvnet", ["torch", "graspnet.predict", "pandas"], []),
     ("antipodal", ["stages.grasp.antipodal", "pandas"], ["torch"]),
 ])
 def test_preload_imports_what_a_chunk_needs_and_builds_nothing(backend, imported, absent):

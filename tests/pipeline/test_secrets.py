@@ -8,7 +8,7 @@
   compressed, so a key in a rejects ledger would not show in the raw bytes).
 - ``python -m pipeline convert-weights IN OUT`` refuses every pickle without ``--trust-pickle``, and with it
   refuses any pickle that names a global outside the GR-ConvNet allow-list, naming that global, before
-  anything runs (tests/stages/grasp/test_weights.py covers the unpickler in-process; these go through the command line).
+  anything runs (tests/graspnet/test_weights.py covers the unpickler in-process; these go through the command line).
 """
 
 from __future__ import annotations

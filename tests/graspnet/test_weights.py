@@ -20,15 +20,15 @@ import torch
 from safetensors.torch import load_file, save_file
 
 from pipeline.cli import main
-from stages.grasp.ggcnn import GGCNN
-from stages.grasp.grconvnet import GenerativeResnet, ResidualBlock
-from stages.grasp.netspec import CORNELL_RGBD_CH16, NetSpec
-from stages.grasp.weights import (
+from graspnet.modeling.ggcnn import GGCNN
+from graspnet.modeling.grconvnet import GenerativeResnet, ResidualBlock
+from graspnet.netspec import CORNELL_RGBD_CH16, NetSpec
+from graspnet.weights import (
     ALLOWED_GLOBALS, UnsafeCheckpointError, WeightsError, convert_weights, infer_spec, load_net,
     load_pickled_module,
 )
 
-RELEASE = (Path(__file__).resolve().parents[4] / "shared" / "models" / "grconvnet3-cornell-rgbd-ch16"
+RELEASE = (Path(__file__).resolve().parents[3] / "shared" / "models" / "grconvnet3-cornell-rgbd-ch16"
            / "epoch_20_iou_0.97")
 needs_release = pytest.mark.skipif(not RELEASE.is_file(), reason=f"GR-ConvNet release checkpoint absent ({RELEASE})")
 
@@ -274,8 +274,8 @@ def test_zip_module_with_upstream_names_loads(tmp_path, monkeypatch):
 def test_zip_module_at_protocol_2_names_builtin_set(tmp_path):
     net = _trained_like(SMALL)
     src = tmp_path / "ours.pt"
-    torch.save(net, src)  # names stages.grasp.grconvnet.* and __builtin__.set: not the release's globals
-    with pytest.raises(UnsafeCheckpointError, match="stages.grasp.grconvnet.GenerativeResnet|__builtin__.set"):
+    torch.save(net, src)  # names graspnet.modeling.grconvnet.* and __builtin__.set: not the release's globals
+    with pytest.raises(UnsafeCheckpointError, match="graspnet.modeling.grconvnet.GenerativeResnet|__builtin__.set"):
         load_pickled_module(src, trust_pickle=True)
 
 

@@ -1,11 +1,11 @@
 """GG-CNN (Morrison et al.), the original small generative grasping network, in torch.
 
-Same four output maps as GR-ConvNet (:mod:`stages.grasp.grconvnet`): quality, cos(2t), sin(2t) and
+Same four output maps as GR-ConvNet (:mod:`graspnet.modeling.grconvnet`): quality, cos(2t), sin(2t) and
 width / width scale, each the size of the input. Three strided convs (9x9/3, 5x5/2, 3x3/2 with 32, 16,
 8 filters), three transposed convs back up (3x3/2, 5x5/2, 9x9/3 with 8, 16, 32 filters), ReLU after each,
 and one 2x2 conv per map. The published net takes a 300x300 depth image (1 channel); sides of the form
 12k give an output of the input's size. Attribute names follow the public release, so its state dicts
-load unchanged. Input channels and their preprocessing: :func:`stages.grasp.netspec.net_input`.
+load unchanged. Input channels and their preprocessing: :func:`graspnet.netspec.net_input`.
 """
 
 from __future__ import annotations
@@ -47,3 +47,8 @@ class GGCNN(nn.Module):
         x = F.relu(self.convt2(x))
         x = F.relu(self.convt3(x))
         return self.pos_output(x), self.cos_output(x), self.sin_output(x), self.width_output(x)
+
+
+def from_spec(spec) -> GGCNN:
+    """A freshly initialised ``ggcnn`` net of a :class:`~graspnet.netspec.NetSpec`."""
+    return GGCNN(spec.in_channels)

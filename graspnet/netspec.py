@@ -20,9 +20,10 @@ from __future__ import annotations
 import dataclasses
 import json
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
+
+from graspnet.build import ARCHS, build_net
 
 CHANNELS = {"depth": 1, "rgb": 3, "mask": 1, "parts": 1}
 INPUT_ORDER = ("depth", "rgb", "mask", "parts")
@@ -30,7 +31,7 @@ INPUT_ORDER = ("depth", "rgb", "mask", "parts")
 
 @dataclass(frozen=True)
 class NetSpec:
-    arch: Literal["grconvnet3", "ggcnn"] = "grconvnet3"
+    arch: str = "grconvnet3"  # a name in graspnet.build.ARCHS
     inputs: tuple[str, ...] = ("rgb", "mask")
     channel_size: int = 16  # grconvnet3 only
     dropout: bool = False  # grconvnet3 only
@@ -44,8 +45,8 @@ class NetSpec:
     min_crop: float = 48.0  # pixels of the stored image
 
     def __post_init__(self) -> None:
-        if self.arch not in ("grconvnet3", "ggcnn"):
-            raise ValueError(f"unknown grasp-net architecture {self.arch!r} (grconvnet3, ggcnn)")
+        if self.arch not in ARCHS:
+            raise ValueError(f"unknown grasp-net architecture {self.arch!r} ({', '.join(ARCHS)})")
         if not self.inputs or any(c not in CHANNELS for c in self.inputs):
             raise ValueError(f"inputs must be a non-empty subset of {INPUT_ORDER}, got {self.inputs}")
         if tuple(sorted(self.inputs, key=INPUT_ORDER.index)) != tuple(self.inputs) or len(set(self.inputs)) != len(self.inputs):
@@ -60,14 +61,9 @@ class NetSpec:
         return sum(CHANNELS[c] for c in self.inputs)
 
     def build(self):
-        """A freshly initialised torch module of this spec."""
-        if self.arch == "ggcnn":
-            from stages.grasp.ggcnn import GGCNN
-
-            return GGCNN(self.in_channels)
-        from stages.grasp.grconvnet import GenerativeResnet
-
-        return GenerativeResnet(self.in_channels, 1, self.channel_size, self.dropout, self.prob)
+        """A freshly initialised torch module of this spec (its architecture's ``from_spec``,
+        :data:`graspnet.build.ARCHS`)."""
+        return build_net(self)
 
     def to_metadata(self) -> dict[str, str]:
         """The safetensors ``__metadata__`` entry (str -> str)."""

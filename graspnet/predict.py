@@ -4,7 +4,7 @@ A :class:`Target` is a region the net must grasp (an object or a part mask), the
 around (the object's box, for a part too, so the net sees the part in its object's context) and the
 object's parts (for nets that read the part map). Every net — the
 project's own, GR-ConvNet or GG-CNN releases — runs through :class:`NetPredictor`; only its
-:class:`~stages.grasp.netspec.NetSpec` differs.
+:class:`~graspnet.netspec.NetSpec` differs.
 """
 
 from __future__ import annotations
@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stages.grasp.decode import decode_maps
-from stages.grasp.geometry import CropFrame, target_frame
-from stages.grasp.netspec import NetSpec, net_input, part_map
+from graspnet.decode import decode_maps
+from graspnet.geometry import CropFrame, target_frame
+from graspnet.netspec import NetSpec, net_input, part_map
 
 
 @dataclass
@@ -79,7 +79,7 @@ class NetPredictor:
         net: a torch module returning ``(q, cos, sin, width)`` maps (eval mode).
         spec: its :class:`NetSpec`.
         jaw: the jaw-size rule applied in image pixels.
-        sigma_q, min_distance, average_sigma: decoder settings (:func:`stages.grasp.decode.decode_maps`),
+        sigma_q, min_distance, average_sigma: decoder settings (:func:`graspnet.decode.decode_maps`),
             in input pixels.
     """
 

@@ -1,6 +1,6 @@
 """Grasp maps <-> rectangles: the one encoder that draws training targets and the one decoder.
 
-Maps are (N, N) float32 arrays in the net's input frame (:mod:`stages.grasp.geometry` maps rectangles
+Maps are (N, N) float32 arrays in the net's input frame (:mod:`graspnet.geometry` maps rectangles
 between that frame and the image):
 
 - ``q``: 1 inside the central region of every target grasp (``region`` of its opening along the closing

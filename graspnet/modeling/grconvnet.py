@@ -7,8 +7,8 @@ A generative grasp network: an image in, four maps of the same size out, one val
   t and t + 180 degrees the same grasp);
 - ``width``: the opening width w at that pixel divided by the model's width scale.
 
-:func:`stages.grasp.decode.decode_maps` turns the maps into rectangles; the width scale and the angle
-convention of a set of weights travel with them (:class:`stages.grasp.netspec.NetSpec`).
+:func:`graspnet.decode.decode_maps` turns the maps into rectangles; the width scale and the angle
+convention of a set of weights travel with them (:class:`graspnet.netspec.NetSpec`).
 
 Topology (``channel_size`` = c): conv 9x9 (in -> c), conv 4x4/2 (c -> 2c), conv 4x4/2 (2c -> 4c), five
 residual blocks of two 3x3 convs at 4c, transposed conv 4x4/2 (4c -> 2c), transposed conv 4x4/2 (2c -> c),
@@ -16,8 +16,8 @@ transposed conv 9x9 (c -> c), then one 2x2 conv per output map, each behind an o
 conv but the last is followed by batch norm and ReLU. For an input side N divisible by 4 the outputs are
 N x N. Module and attribute names are those of the public release, so its state dicts load unchanged.
 
-Input channels, in this order (``inputs`` of :class:`stages.grasp.netspec.NetSpec`): depth (1), RGB (3),
-target mask (1), each present or not. The preprocessing of each is :func:`stages.grasp.netspec.net_input`.
+Input channels, in this order (``inputs`` of :class:`graspnet.netspec.NetSpec`): depth (1), RGB (3),
+target mask (1), each present or not. The preprocessing of each is :func:`graspnet.netspec.net_input`.
 """
 
 from __future__ import annotations
@@ -92,3 +92,8 @@ class GenerativeResnet(nn.Module):
             return (self.pos_output(self.dropout_pos(x)), self.cos_output(self.dropout_cos(x)),
                     self.sin_output(self.dropout_sin(x)), self.width_output(self.dropout_wid(x)))
         return self.pos_output(x), self.cos_output(x), self.sin_output(x), self.width_output(x)
+
+
+def from_spec(spec) -> GenerativeResnet:
+    """A freshly initialised ``grconvnet3`` net of a :class:`~graspnet.netspec.NetSpec`."""
+    return GenerativeResnet(spec.in_channels, 1, spec.channel_size, spec.dropout, spec.prob)

@@ -1,7 +1,7 @@
 """Grasp-net weights: read released checkpoints safely, convert them to safetensors, load them back.
 
 The grasp stage reads **safetensors only** (:func:`load_net`): a safetensors file holds tensors and a
-JSON header, and reading it cannot run code. Each file carries its :class:`~stages.grasp.netspec.NetSpec`
+JSON header, and reading it cannot run code. Each file carries its :class:`~graspnet.netspec.NetSpec`
 as ``__metadata__`` so it says which net to build. Everything else is converted once, up front, with
 :func:`convert_weights` (``python -m pipeline convert-weights IN OUT [--trust-pickle]``):
 
@@ -17,7 +17,7 @@ names (``../shared/models/grconvnet3-cornell-rgbd-ch16/SOURCE.md``), and why eac
 
 - ``collections.OrderedDict``: the container of ``_parameters``, ``_buffers``, ``_modules`` and hooks;
 - ``inference.models.grconvnet3.GenerativeResnet`` and ``ResidualBlock``: mapped to *our* classes in
-  :mod:`stages.grasp.grconvnet` (same attribute names), so no upstream code is imported or needed;
+  :mod:`graspnet.modeling.grconvnet` (same attribute names), so no upstream code is imported or needed;
 - ``torch.FloatStorage``, ``torch.LongStorage``: storage dtypes (float32 weights, int64
   ``num_batches_tracked``); resolved to torch's inert ``StorageType`` dtype holders, as torch does;
 - ``torch._utils._rebuild_tensor_v2``, ``torch._utils._rebuild_parameter``: build tensors and
@@ -66,7 +66,7 @@ from typing import Any, Literal, NamedTuple
 import torch
 from torch import nn
 
-from stages.grasp.netspec import CORNELL_RGBD_CH16, NetSpec
+from graspnet.netspec import CORNELL_RGBD_CH16, NetSpec
 
 __all__ = [
     "ALLOWED_GLOBALS", "Converted", "RestrictedUnpickler", "UnsafeCheckpointError", "WeightsError",
@@ -103,7 +103,7 @@ class UnsafeCheckpointError(WeightsError):
 @functools.cache
 def _allowed_objects() -> dict[tuple[str, str], Any]:
     """What each allowed ``(module, name)`` stands for: the upstream classes become ours."""
-    from stages.grasp.grconvnet import GenerativeResnet, ResidualBlock
+    from graspnet.modeling.grconvnet import GenerativeResnet, ResidualBlock
 
     table = {
         ("collections", "OrderedDict"): collections.OrderedDict,
@@ -193,7 +193,7 @@ def _restricted_load(file, **kwargs) -> Any:
 
 
 # What torch.load(pickle_module=...) needs of a pickle module: Unpickler (subclassed by torch), load, __name__.
-_RESTRICTED_PICKLE = types.SimpleNamespace(__name__="stages.grasp.weights.restricted_pickle",
+_RESTRICTED_PICKLE = types.SimpleNamespace(__name__="graspnet.weights.restricted_pickle",
                                            Unpickler=RestrictedUnpickler, load=_restricted_load)
 
 
@@ -224,7 +224,7 @@ def load_pickled_module(path: str | os.PathLike, trust_pickle: bool = False) -> 
     """The module pickled in a whole-module checkpoint (``torch.save(net, f)``), in eval mode.
 
     Refuses unless ``trust_pickle`` is True. Even then only :data:`ALLOWED_GLOBALS` are admitted (the
-    GR-ConvNet release's upstream classes come back as :mod:`stages.grasp.grconvnet` classes); anything
+    GR-ConvNet release's upstream classes come back as :mod:`graspnet.modeling.grconvnet` classes); anything
     else raises :class:`UnsafeCheckpointError` naming the global, before it is imported or run. The
     module's non-tensor attributes are whatever the file says; :func:`convert_weights` keeps only tensors.
     """
@@ -248,10 +248,10 @@ def infer_spec(module: nn.Module) -> NetSpec:
     Architecture ``grconvnet3``; ``channel_size`` and the input channels from ``conv1``'s weight
     (4 -> depth + RGB, the Cornell / Jacquard RGB-D releases; 1 -> depth; 3 -> RGB); ``dropout`` from the
     module's ``dropout`` attribute (a bool or 0/1) and ``prob`` from ``dropout_pos.p``; input size 224,
-    width scale 112 and angle sign -1 from :data:`~stages.grasp.netspec.CORNELL_RGBD_CH16` (the upstream
+    width scale 112 and angle sign -1 from :data:`~graspnet.netspec.CORNELL_RGBD_CH16` (the upstream
     loaders' conventions).
     """
-    from stages.grasp.grconvnet import GenerativeResnet
+    from graspnet.modeling.grconvnet import GenerativeResnet
 
     if not isinstance(module, GenerativeResnet):
         raise WeightsError(f"cannot infer a NetSpec for a {type(module).__name__}; pass one explicitly")
