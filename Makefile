@@ -54,4 +54,4 @@ train-grasp: train-data
 	OMP_NUM_THREADS=2 $(BIN)/python -m pipeline --params $(TRAIN_PARAMS) train-grasp
 
 clean:
-	rm -rf data shards metrics.json timings.json
+	rm -rf data shards metrics.json summary.json timings.json

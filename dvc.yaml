@@ -64,9 +64,9 @@ stages:
     deps: [pipeline, schemas, domain, dataset, stages/__init__.py, stages/report.py, stages/report_plots.py, stages/filter, data/scenes, data/dedup, data/render, data/ground, data/grasp, data/filter, data/split, data/shard, data/evaluate, shards]
     params: [report, shard]
     metrics:
-      - metrics.json: {cache: false}
+      - summary.json: {cache: false}  # the headline figures (stages/report.py headline)
     outs:
-      - timings.json: {cache: false}
+      - metrics.json: {cache: false}  # every figure; timings.json is written beside it, unhashed
       - report: {cache: false}  # the plots, their tables and preview.png (the top-level plots: below)
 
 # What `dvc plots show` draws (stages/report_plots.py): the report stage's PNG figures as images, and the

@@ -200,8 +200,9 @@ evaluate:               # base-to-new grasp success, target given (python -m pip
   max_images: 2000      # per split (the first in shard order); null = all. Bounds the stage's time at scale
 
 report:
-  metrics: metrics.json
-  timings: timings.json
+  metrics: metrics.json  # every figure (dvc.yaml: an output; read by people and the plots)
+  summary: summary.json  # the headline figures: dvc metrics show / diff, dvc exp show
+  timings: timings.json  # wall times of the last run of each stage (no DVC output: they vary run to run)
   plots_dir: report     # PNG plots + a CSV of the plotted values each (dvc plots show), and preview.png
   preview: 16           # samples of the shards (shard.out_dir) in report/preview.png; 0 = no preview
   preview_seed: 0       # which samples: drawn with this seed from the sorted ids

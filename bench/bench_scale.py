@@ -34,7 +34,7 @@ def run_size(n: int, work: Path, args) -> dict[str, tuple[float, float]]:
     params["chunk_size"] = args.chunk
     params["shard"]["out_dir"] = str(work / "shards")
     params["evaluate"]["shards"] = str(work / "shards")
-    params["report"].update(metrics=str(work / "metrics.json"), timings=str(work / "timings.json"),
+    params["report"].update(metrics=str(work / "metrics.json"), summary=str(work / "summary.json"), timings=str(work / "timings.json"),
                             plots_dir=str(work / "report"))
     if args.workers is not None:
         params["executor"]["workers"] = args.workers

@@ -81,7 +81,7 @@ def main() -> int:
     params["scenes"]["num_scenes"] = args.scenes
     params["shard"].update(out_dir=str(work / "shards"), max_bytes=args.max_mb * 1_000_000)
     params["evaluate"].update(shards=str(work / "shards"), max_images=args.eval_images)
-    params["report"].update(metrics=str(work / "metrics.json"), timings=str(work / "timings.json"),
+    params["report"].update(metrics=str(work / "metrics.json"), summary=str(work / "summary.json"), timings=str(work / "timings.json"),
                             plots_dir=str(work / "report"))
     p = work / "params.yaml"
     p.write_text(yaml.safe_dump(params, sort_keys=False))
@@ -93,7 +93,7 @@ def main() -> int:
     outputs = {"shard": [work / "shards"], "evaluate": [data / "evaluate" / "grasp_eval.json"],
                "report": [work / "metrics.json", work / "report"]}
     clear = {"shard": [data / "shard", work / "shards"], "evaluate": [data / "evaluate"],
-             "report": [data / "report", work / "metrics.json", work / "timings.json", work / "report"]}
+             "report": [data / "report", work / "metrics.json", work / "summary.json", work / "timings.json", work / "report"]}
     if "shard" not in stages and not (work / "shards").is_dir():
         _run(p, data, "shard")  # evaluate and report read the shards
     if "report" in stages and "evaluate" not in stages and not (data / "evaluate").is_dir():

@@ -1,8 +1,10 @@
 """Report: ``metrics.json`` — counts in/out/rejected per stage, reject reasons, T~ statistics, split
 sizes, the language of the kept scenes (description lengths, object and part vocabulary: the paper's
 Fig. 2b and 2c), and the end-to-end account (every scene is in a shard or in exactly one stage's ledger).
-Timings of the last full run of each stage go to ``timings.json`` (they vary run to run; the metrics
-do not). ``report.plots_dir`` (``report/``) gets PNG plots of these numbers and of the filter's T~, each
+``summary.json`` holds the few headline figures of it that runs are compared by (:func:`headline`: what
+``dvc metrics show``, ``dvc metrics diff`` and ``dvc exp show`` display; metrics.json has about 1,900
+keys once flattened). Timings of the last full run of each stage go to ``timings.json``; they vary run
+to run, so the file is written for people and is no output of the stage (no hash of it is recorded). ``report.plots_dir`` (``report/``) gets PNG plots of these numbers and of the filter's T~, each
 with a CSV table of the plotted values (:mod:`stages.report_plots`), and ``preview.png``: a contact sheet
 of ``report.preview`` samples of the shards (:mod:`dataset.preview`)."""
 
@@ -38,6 +40,7 @@ class ReportConfig:
     ``LANGUAGE_TOP`` most frequent)."""
 
     metrics: str = "metrics.json"
+    summary: str = "summary.json"
     timings: str = "timings.json"
     plots_dir: str = "report"
     preview: int = 16
@@ -45,10 +48,11 @@ class ReportConfig:
     top_n: int = 20
 
     def __post_init__(self) -> None:
-        for name in ("metrics", "timings"):
+        for name in ("metrics", "summary", "timings"):
             path = getattr(self, name)
             require(bool(path) and not path.endswith("/"), name, f"must be a file path, got {path!r}")
-        require(self.metrics != self.timings, "timings", "must differ from metrics")
+        require(self.summary != self.metrics, "summary", "must differ from metrics")
+        require(self.timings not in (self.metrics, self.summary), "timings", "must differ from metrics and summary")
         require(bool(self.plots_dir), "plots_dir", "must be a directory path")
         require(0 <= self.preview <= 256, "preview", f"must be in [0, 256], got {self.preview}")
         require(self.preview_seed >= 0, "preview_seed", f"must be >= 0, got {self.preview_seed}")
@@ -387,6 +391,27 @@ def build_metrics(data_dir: Path, figures: list[ChunkFigures] | None = None) -> 
     return metrics, grasps
 
 
+def headline(metrics: dict) -> dict:
+    """The figures a person compares runs by, from :func:`build_metrics`' result: scenes in, in the shards
+    and rejected; what dedup dropped; grasps, positives and their share; base/new images and categories;
+    and base/new/H success of each evaluated method (the nets and the baselines; absent without the
+    evaluate stage). Rates are rounded to 4 decimals, so a table of runs fits one screen."""
+    acc, torque, split = metrics["accounting"], metrics["torque"], metrics["split"]
+    out = {
+        "scenes": {"in": acc["scenes"], "in_shards": acc["in_shards"], "rejected": acc["rejected"]},
+        "dedup_dropped": metrics["dedup"]["dropped"],
+        "grasps": {"total": torque["grasps"], "positive": torque["positive"],
+                   "positive_share": round(torque["positive_fraction"], 4)},
+        "images": {side: split["images"].get(side, 0) for side in ("base", "new")},
+        "categories": {side: split["categories"][side] for side in ("base", "new")},
+    }
+    evaluation = metrics.get("grasp_eval")
+    if evaluation:
+        out["success"] = {name: {k: round(m[k], 4) for k in ("base", "new", "H") if m.get(k) is not None}
+                          for name, m in sorted(evaluation["methods"].items())}
+    return out
+
+
 @dataclass(frozen=True)
 class ReportTask:
     """Read what the report needs of chunks ``ks`` (:func:`chunk_figures`)."""
@@ -410,7 +435,7 @@ class ReportStage(SinkStage):
     code = ("stages/__init__.py", "stages/report.py", "stages/report_plots.py", "stages/filter", "dataset")
 
     def out_root(self, data_dir: Path, debug_dir: Path | None) -> Path:
-        return Path(".")  # metrics, timings and plots_dir are paths from the working directory
+        return Path(".")  # metrics, summary, timings and plots_dir are paths from the working directory
 
     def plan(self, ctx: SinkContext) -> list[ReportTask]:
         ks = report_chunks(ctx.data_dir)
@@ -419,9 +444,10 @@ class ReportStage(SinkStage):
     def finish(self, ctx: SinkContext, records: list[dict]) -> dict:
         metrics, grasps = build_metrics(ctx.data_dir, [f for r in records for f in r["figures"]])
         write_json(metrics, Path(self.config.metrics))
+        write_json(headline(metrics), Path(self.config.summary))
         logs = {p.stem: json.loads(p.read_text()) for p in sorted((ctx.data_dir / "_logs").glob("*.json"))}
-        write_json(logs, Path(self.config.timings))
-        files = [self.config.metrics, self.config.timings] + self.write_report(metrics, grasps)
+        write_json(logs, Path(self.config.timings))  # not among the files: wall times are no output
+        files = [self.config.metrics, self.config.summary] + self.write_report(metrics, grasps)
         n = metrics["accounting"]["scenes"]
         return {"files": files, "n_in": n, "n_out": n}
 

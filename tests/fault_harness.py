@@ -60,7 +60,7 @@ def params_text(num_scenes: int = 24, chunk_size: int = 4, size: int = 96, seed:
             f"render:\n  width: {size}\n  height: {size}\n"
             "shard:\n  out_dir: shards\n  max_rows: 5\n"
             "evaluate:\n  shards: shards\n"
-            "report:\n  metrics: metrics.json\n  timings: timings.json\n")
+            "report:\n  metrics: metrics.json\n  summary: summary.json\n  timings: timings.json\n")
 
 
 def cli_env(tmpdir: Path | None = None) -> dict[str, str]:

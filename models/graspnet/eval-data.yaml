@@ -103,5 +103,6 @@ evaluate:               # base-to-new grasp success, target given (python -m pip
 
 report:
   metrics: data/eval/metrics.json
+  summary: data/eval/summary.json
   timings: data/eval/timings.json
   plots_dir: data/eval/report

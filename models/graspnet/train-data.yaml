@@ -102,6 +102,7 @@ evaluate:               # base-to-new grasp success, target given (python -m pip
 
 report:
   metrics: data/train/metrics.json
+  summary: data/train/summary.json
   timings: data/train/timings.json
   plots_dir: data/train/report
 

@@ -4,16 +4,14 @@ depth from a tiny DPT, OWLv2 + SAM + CLIPSeg grounding and the CLIP review, in a
 from __future__ import annotations
 
 import json
-import os
-import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
 import yaml
 
+from project_copy import BIN, copy_project, dvc_env
 from tiny_models import dag_params
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -21,11 +19,7 @@ pytestmark = pytest.mark.slow
 
 
 def test_dvc_repro_runs_the_dag_on_tiny_models_to_shards(tmp_path):
-    repo = tmp_path / "repo"
-    repo.mkdir()
-    for item in ("pipeline", "stages", "schemas", "domain", "dataset", "graspnet", "prompts", "models", "dvc.yaml", "dvc.lock"):
-        src = ROOT / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, repo / item)
+    repo = copy_project(tmp_path / "repo")
     params = yaml.safe_load((ROOT / "params.yaml").read_text())
     params.update(seed=3, chunk_size=4)
     params["scenes"]["num_scenes"] = 6
@@ -33,9 +27,8 @@ def test_dvc_repro_runs_the_dag_on_tiny_models_to_shards(tmp_path):
         for key, value in values.items():
             params[section][key] = {**params[section][key], **value} if isinstance(value, dict) else value
     (repo / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
-           "OMP_NUM_THREADS": "1", "HF_HUB_OFFLINE": "1"}
-    dvc = [str(Path(sys.executable).parent / "dvc")]
+    env = dvc_env(tmp_path)
+    dvc = [str(BIN / "dvc")]
     subprocess.run([*dvc, "init", "--no-scm", "-q"], cwd=repo, env=env, check=True)
     r = subprocess.run([*dvc, "repro"], cwd=repo, env=env, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]

@@ -4,14 +4,13 @@ arrived (README, "Taking the shards into a training repository")."""
 
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
+
+from project_copy import copy_project, dvc_env
+from project_copy import run as run_cmd
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.slow
@@ -22,26 +21,13 @@ def _files(d: Path) -> dict[str, bytes]:
 
 
 def test_dvc_import_and_get_bring_the_shards_to_a_training_repo(tmp_path):
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
-           "OMP_NUM_THREADS": "1", "HF_HUB_OFFLINE": "1", "GIT_CONFIG_GLOBAL": str(tmp_path / "gitconfig"),
-           "GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.org",
-           "GIT_COMMITTER_NAME": "t", "GIT_COMMITTER_EMAIL": "t@example.org"}
-    bin_dir = Path(sys.executable).parent
+    env = dvc_env(tmp_path)
 
     def run(*cmd, cwd):
-        r = subprocess.run([str(bin_dir / cmd[0]) if cmd[0] == "dvc" else cmd[0], *cmd[1:]], cwd=cwd, env=env,
-                           capture_output=True, text=True)
-        assert r.returncode == 0, f"{' '.join(cmd)}:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
-        return r.stdout
+        return run_cmd(*cmd, cwd=cwd, env=env)
 
     # the producer: a clone of the project with a small run, its shards pushed to a local remote
-    project = tmp_path / "project"
-    project.mkdir()
-    for item in ("pipeline", "stages", "schemas", "domain", "dataset", "graspnet", "prompts", "models", "dvc.yaml", "dvc.lock", ".gitignore", ".dvcignore"):
-        src = ROOT / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, project / item,
-                                                          **({"ignore": shutil.ignore_patterns("__pycache__")}
-                                                             if src.is_dir() else {}))
+    project = copy_project(tmp_path / "project")
     params = yaml.safe_load((ROOT / "params.yaml").read_text())
     params.update(seed=4, chunk_size=4)
     params["scenes"]["num_scenes"] = 8

@@ -30,7 +30,7 @@ def _params(root: Path, num_scenes=16, chunk_size=4, seed=5) -> Path:
         f"seed: {seed}\nchunk_size: {chunk_size}\nscenes:\n  num_scenes: {num_scenes}\n"
         f"shard:\n  out_dir: {root / 'shards'}\n  max_rows: 5\n"
         f"evaluate:\n  shards: {root / 'shards'}\n"
-        f"report:\n  metrics: {root / 'metrics.json'}\n  timings: {root / 'timings.json'}\n"
+        f"report:\n  metrics: {root / 'metrics.json'}\n  summary: {root / 'summary.json'}\n  timings: {root / 'timings.json'}\n"
         f"  plots_dir: {root / 'report'}\n"
     )
     return p
@@ -68,6 +68,27 @@ def test_metrics_account_for_every_scene(run_a):
     lang = m["language"]  # paper Fig. 2b/2c figures over the kept scenes
     assert lang["scenes"] == m["stages"]["dedup"]["out"] and lang["object_names"]["distinct"] >= 2
     assert sum(lang["description_words"]["histogram"].values()) == lang["scenes"]
+
+
+def test_summary_holds_the_headline_figures_of_the_run(run_a):
+    s = json.loads((run_a / "summary.json").read_text())
+    rows = {side: sum(pq.ParquetFile(p).metadata.num_rows for p in (run_a / "shards" / "data").glob(f"{side}-*.parquet"))
+            for side in ("base", "new")}
+    assert s["images"] == rows and s["scenes"]["in_shards"] == sum(rows.values())
+    assert s["scenes"]["in"] == 16 == s["scenes"]["in_shards"] + s["scenes"]["rejected"]
+    grasps = [g for p in sorted((run_a / "data" / "filter").glob("chunk-*[0-9].parquet"))
+              for row in pq.read_table(p, columns=["grasps"]).column("grasps").to_pylist() for g in row]
+    positive = sum(g["positive"] for g in grasps)
+    assert (s["grasps"]["total"], s["grasps"]["positive"]) == (len(grasps), positive)
+    assert s["grasps"]["positive_share"] == round(positive / len(grasps), 4)
+    ev = json.loads((run_a / "data" / "evaluate" / "grasp_eval.json").read_text())["methods"]
+    assert set(s["success"]) == set(ev) and s["success"]["graspnet"]["new"] == round(ev["graspnet"]["new"], 4)
+
+    def leaves(d):
+        return sum(leaves(v) if isinstance(v, dict) else 1 for v in d.values())
+
+    assert leaves(s) <= 30  # one screen of dvc exp show, against about 1,900 keys of metrics.json
+    assert (run_a / "timings.json").is_file()
 
 
 def test_shards_load_with_datasets_and_pandas(run_a):

@@ -33,7 +33,7 @@ def _run_dag(root: Path, executor: str) -> None:
         "render: {width: 160, height: 160}\n"
         f"shard: {{out_dir: {root / 'shards'}, max_rows: 5, row_group_rows: 2}}\n"
         f"evaluate: {{shards: {root / 'shards'}, max_images: 3}}\n"
-        f"report: {{metrics: {root / 'metrics.json'}, timings: {root / 'timings.json'}, plots_dir: {root / 'report'}, "
+        f"report: {{metrics: {root / 'metrics.json'}, summary: {root / 'summary.json'}, timings: {root / 'timings.json'}, plots_dir: {root / 'report'}, "
         f"preview: 2}}\n"
         f"executor: {executor}\n"
     )

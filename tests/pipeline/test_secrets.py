@@ -123,7 +123,7 @@ def _params(root: Path, url: str, chunk_size: int = 4, **openai) -> Path:
         "render:\n  width: 96\n  height: 96\n"
         f"shard:\n  out_dir: {root / 'shards'}\n  max_rows: 4\n"
         f"evaluate:\n  shards: {root / 'shards'}\n"
-        f"report:\n  metrics: {root / 'metrics.json'}\n  timings: {root / 'timings.json'}\n")
+        f"report:\n  metrics: {root / 'metrics.json'}\n  summary: {root / 'summary.json'}\n  timings: {root / 'timings.json'}\n")
     return p
 
 
