@@ -20,7 +20,7 @@ import os
 import sys
 from pathlib import Path
 
-from pipeline.config import ConfigError, check_sections, load_params
+from pipeline.config import ConfigError, check_sections, load_params, section
 from pipeline.runner import AccountingError, MissingInputError, Selection, make_stage, run_stage
 from pipeline.store import write_json
 from schemas import SchemaVersionError
@@ -109,7 +109,7 @@ def _executor(params: dict, args: argparse.Namespace | None = None, source: str 
     """``executor:`` of the params with the command line's overrides (pipeline/executors.py)."""
     from pipeline.executors import build_executor_params
 
-    data = dict(params.get("executor") or {})
+    data = section(params, "executor", getattr(args, "params", source))
     if args is not None and getattr(args, "executor", None):
         data["backend"] = args.executor
     if args is not None and getattr(args, "workers", None) is not None:
@@ -139,9 +139,16 @@ def _known_failure(exc: BaseException) -> str | None:
 def _section(params: dict, name: str, cls, source: str, overrides: dict | None = None):
     from pipeline.config import build
 
-    data = dict(params.get(name) or {})
+    data = section(params, name, source)
     data.update({k: v for k, v in (overrides or {}).items() if v is not None})
     return build(cls, data, name, source)
+
+
+def _shard_dir(params: dict, source: str) -> str:
+    """``shard.out_dir``, read through the shard stage's config so a bad value fails naming the key."""
+    from stages import get_stage
+
+    return make_stage(get_stage("shard"), params, source=source).config.out_dir
 
 
 def _train_grasp(args: argparse.Namespace, params: dict) -> int:
@@ -200,7 +207,7 @@ def _preview(args: argparse.Namespace, params: dict) -> int:
 
     if args.n < 1:
         raise ConfigError(f"--n must be >= 1, got {args.n}")
-    shards = Path(args.shards or (params.get("shard") or {}).get("out_dir", "shards"))
+    shards = Path(args.shards or _shard_dir(params, args.params))
     try:
         ids = write_preview(shards, Path(args.out), args.n, split=args.split, seed=args.seed)
     except (FileNotFoundError, ValueError) as exc:
@@ -252,7 +259,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "export":
             from dataset.export import export
 
-            shards = Path(args.shards or (params.get("shard") or {}).get("out_dir", "shards"))
+            shards = Path(args.shards or _shard_dir(params, args.params))
             from dataset.shards import shard_files
 
             try:

@@ -68,11 +68,34 @@ def load_params(path: str | Path = DEFAULT_PARAMS) -> dict[str, Any]:
 
 
 def check_sections(params: Mapping[str, Any], known_sections: typing.Iterable[str], source: str = "params") -> None:
-    """Fail on a top-level key that is neither global nor a known stage section (a typo such as ``rendr:``)."""
+    """Fail on a top-level key that is neither global nor a known section (a typo such as ``rendr:``), and on
+    a known section that is not a mapping (``executor: ray`` for ``executor: {backend: ray}``), so every
+    command stops at start with one line naming the key, whichever sections it goes on to read."""
     known = set(GLOBAL_KEYS) | set(known_sections)
     for key in params:
         if key not in known:
             raise ConfigError(f"{source}: unknown top-level key '{key}' (known: {', '.join(sorted(known))})")
+        if key not in GLOBAL_KEYS:
+            section(params, key, source)
+
+
+def section(params: Mapping[str, Any], name: str, source: str = "params") -> dict[str, Any]:
+    """A copy of the mapping ``params[name]``, for a caller to read or extend with overrides.
+
+    A section that is absent or null (``train_grasp:`` with nothing under it, as YAML reads an emptied
+    section) is ``{}``: every key at its default. Any other value that is not a mapping (a scalar, a list)
+    raises ConfigError naming the key. Every reader of a section goes through here or :func:`build`."""
+    return _mapping(params.get(name), name, source)
+
+
+def _mapping(value: Any, key: str, source: str) -> dict[str, Any]:
+    if value is None:
+        return {}
+    if not isinstance(value, Mapping):
+        shown = repr(value)
+        shown = shown if len(shown) <= 40 else shown[:37] + "..."
+        raise ConfigError(f"{source}: {key}: must be a mapping, got {type(value).__name__} {shown}")
+    return dict(value)
 
 
 def run_params(params: Mapping[str, Any], source: str = "params") -> RunParams:
@@ -82,10 +105,7 @@ def run_params(params: Mapping[str, Any], source: str = "params") -> RunParams:
 def build(cls: type, data: Mapping[str, Any] | None, section: str, source: str = "params") -> Any:
     """Build the frozen dataclass ``cls`` from ``data`` (the ``section`` of the params), checking every key."""
     prefix = f"{section}." if section else ""
-    if data is None:
-        data = {}
-    if not isinstance(data, Mapping):
-        raise ConfigError(f"{source}: {section or 'params'}: must be a mapping, got {type(data).__name__}")
+    data = _mapping(data, section or "params", source)
     fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
     for key in data:
         if key not in fields:

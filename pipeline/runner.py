@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from pipeline.chunk import AccountingError, ChunkContext, ChunkTask, Reject, WorkerState, compute_chunk  # noqa: F401
-from pipeline.config import ConfigError, RunParams, build  # noqa: F401  (RunParams: re-exported)
+from pipeline.config import ConfigError, RunParams, build, section  # noqa: F401  (RunParams: re-exported)
 from pipeline.executors import ExecutorParams, SerialExecutor, executor_for
 from pipeline.stage import (CORE_CODE, MissingInputError, SinkContext, SinkStage, Stage, WholeContext,  # noqa: F401
                             WholeInputStage)
@@ -97,11 +97,10 @@ def make_stage(stage_cls: type[Stage], params: dict, backend: str | None = None,
     from pipeline.config import run_params
 
     run = run_params(params, source)
-    section = params.get(stage_cls.name)
+    data = section(params, stage_cls.name, source)
     if backend is not None:
-        section = dict(section or {})
-        section["backend"] = backend
-    config = build(stage_cls.config_cls, section, stage_cls.name, source)
+        data["backend"] = backend
+    config = build(stage_cls.config_cls, data, stage_cls.name, source)
     if stage_cls.backends is not None:
         name = getattr(config, "backend", None)
         try:
@@ -113,7 +112,7 @@ def make_stage(stage_cls: type[Stage], params: dict, backend: str | None = None,
         from stages import get_stage
 
         for other in stage_cls.sections_read:
-            sections[other] = build(get_stage(other).config_cls, params.get(other), other, source)
+            sections[other] = build(get_stage(other).config_cls, section(params, other, source), other, source)
     return stage_cls(config, run, sections)
 
 

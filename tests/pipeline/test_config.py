@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.config import ConfigError, build, check_sections, load_params, require, run_params
+from pipeline.config import ConfigError, build, check_sections, load_params, require, run_params, section
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -61,6 +61,33 @@ def test_globals_and_sections():
         run_params({"chunk_size": 0})
     with pytest.raises(ConfigError, match="unknown top-level key 'rendr'"):
         check_sections({"seed": 1, "rendr": {}}, ["render"])
+
+
+def test_section_is_a_copy_of_its_mapping_and_null_is_the_defaults():
+    params = {"render": {"width": 64}, "ground": None}
+    got = section(params, "render")
+    assert got == {"width": 64}
+    got["backend"] = "procedural"  # a caller adds its overrides to the copy ...
+    assert params["render"] == {"width": 64}  # ... not to the params
+    assert section(params, "ground") == {} and section(params, "grasp") == {}
+    assert build(Cfg, section(params, "ground"), "ground") == Cfg()
+
+
+@pytest.mark.parametrize("value, shown", [(3, "int 3"), ([1, 2], "list [1, 2]"), ("ray", "str 'ray'"),
+                                          (True, "bool True"), ("x" * 100, "str '" + "x" * 36 + "...")],
+                         ids=["number", "list", "word", "bool", "long-word-cut-to-40-chars"])
+def test_a_section_that_is_not_a_mapping_names_its_key(value, shown):
+    with pytest.raises(ConfigError) as info:
+        section({"executor": value}, "executor", "p.yaml")
+    assert str(info.value) == f"p.yaml: executor: must be a mapping, got {shown}"
+    with pytest.raises(ConfigError, match="^p.yaml: executor: must be a mapping"):
+        check_sections({"seed": 1, "executor": value}, ["executor"], "p.yaml")
+
+
+def test_check_sections_leaves_the_globals_to_run_params():
+    check_sections({"seed": 3, "chunk_size": 8, "render": None}, ["render"])  # no error: scalars belong there
+    with pytest.raises(ConfigError, match="seed: expected an integer"):
+        run_params({"seed": {"a": 1}})
 
 
 def test_load_params_errors(tmp_path):
