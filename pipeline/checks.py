@@ -8,7 +8,8 @@ instead of an hour into a run:
   stage's config (for rules across stages) and the environment: a render backend that draws no masks with a
   ground backend that needs them, a chat server without its model name or key, ...;
 - a model path of a selected backend that does not exist (paths only: a hub id is looked up by the
-  backend when it loads);
+  backend when it loads; a field marked :data:`NOT_A_PATH`, such as a chat server's model name, is never
+  read as a path);
 - ``device: cuda`` asked for where torch sees no CUDA device.
 
 Only the backends a stage has selected are checked for paths and devices: a bad path under an unused
@@ -26,6 +27,10 @@ from typing import Any
 # config fields that name a model file or folder
 PATH_FIELDS = frozenset({"model", "weights", "model_path", "detector", "segmenter", "part_model", "depth_model",
                          "clip_model", "sam_model"})
+# dataclass field metadata for a field named like a path that holds a name another program resolves: a chat
+# server's model name is whatever the server calls it (llama.cpp: its GGUF file, "/models/m-Q8_0.gguf";
+# vLLM: the folder it was started with), a path on that server's machine if anywhere, not on this one
+NOT_A_PATH = {"path": False}
 
 
 @dataclass(frozen=True)
@@ -85,7 +90,7 @@ def _name_parts(backend: str) -> set[str]:
 def _paths(prefix: str, config: Any) -> Iterable[tuple[str, str]]:
     for f in fields(config):
         value = getattr(config, f.name)
-        if f.name in PATH_FIELDS and isinstance(value, str) and value:
+        if f.name in PATH_FIELDS and f.metadata.get("path", True) and isinstance(value, str) and value:
             yield f"{prefix}.{f.name}", value
 
 

@@ -112,11 +112,12 @@ class ScenesStage(Stage):
 
     @classmethod
     def check(cls, config: ScenesConfig, configs: Mapping[str, Any], environ: Mapping[str, str]) -> list[Problem]:
-        """The ``openai`` backend needs the model's name, and the key's variable set when it names one."""
+        """The ``openai`` backend needs the model's name (any non-blank text: it is the server's name for the
+        model, not checked as a path), and the key's variable set when it names one."""
         problems: list[Problem] = []
         if config.backend != "openai":
             return problems
-        if not config.openai.model:
+        if not config.openai.model.strip():
             problems.append(Problem(("scenes.openai.model",), "name the model the server serves"))
         env = config.openai.api_key_env
         if env and not environ.get(env):

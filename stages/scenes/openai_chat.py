@@ -32,10 +32,11 @@ import threading
 import time
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from pipeline.checks import NOT_A_PATH
 from pipeline.config import require
 from stages.scenes.llm import Completion, Request, RequestRefused
 from stages.scenes.reply import reply_schema
@@ -50,7 +51,7 @@ class OpenAIParams:
     """``scenes.openai``: where and how to ask."""
 
     base_url: str = "http://127.0.0.1:8000/v1"  # up to /v1 (Ollama: the server root, e.g. http://127.0.0.1:11434)
-    model: str = ""  # the server's model name; required
+    model: str = field(default="", metadata=NOT_A_PATH)  # the server's model name, never a local path; required
     api_key_env: str | None = "OPENAI_API_KEY"  # name of the variable holding the key; null = no key
     structured: str = "json_schema"  # one of DIALECTS
     temperature: float = 0.8
@@ -114,7 +115,7 @@ class OpenAIChat:
     def __init__(self, params: OpenAIParams, cache_dir: Path | None = None, environ=os.environ, transport=None):
         import httpx
 
-        if not params.model:
+        if not params.model.strip():
             raise ValueError("scenes.openai.model: name the model the server serves (e.g. 'gpt-4o-mini', 'llama3.1')")
         self.params = params
         self.model = params.model

@@ -7,6 +7,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+import pytest
 import yaml
 
 from pipeline.checks import cross_checks, looks_like_path
@@ -73,6 +74,46 @@ def test_openai_without_model_or_key():
     assert keys(problems) == [("scenes.openai.model",), ("scenes.openai.api_key_env",)]
     c["scenes"] = replace(c["scenes"], openai=replace(c["scenes"].openai, model="m"))
     assert cross_checks(c, environ={"OPENAI_API_KEY": "k"}, cuda_available=lambda: False, root=ROOT) == []
+
+
+# what a chat server calls its model: llama.cpp names it after its GGUF file, vLLM after the folder it was given
+SERVER_MODEL_NAMES = ["/models/gemma-3-270m-it-Q8_0.gguf", "gemma-3-270m-it-Q8_0.gguf",
+                      "/data/models/Qwen2.5-0.5B-Instruct", "org/name/sub"]
+
+
+def _openai(model: str):
+    c = configs()
+    c["scenes"] = replace(c["scenes"], backend="openai", openai=replace(c["scenes"].openai, model=model))
+    return c
+
+
+@pytest.mark.parametrize("model", SERVER_MODEL_NAMES)
+def test_the_openai_model_is_the_servers_name_not_a_path(model):
+    assert looks_like_path(model)  # each would be checked as a path in a field that holds one ...
+    assert not (ROOT / model).exists() and not Path(model).exists()
+    assert cross_checks(_openai(model), environ={"OPENAI_API_KEY": "k"}, cuda_available=lambda: False, root=ROOT) == []
+    c = configs()  # ... as the transformers backend's model, a local folder, still is
+    c["scenes"] = replace(c["scenes"], backend="transformers", transformers=replace(c["scenes"].transformers, model=model))
+    problems = cross_checks(c, cuda_available=lambda: False, root=ROOT)
+    assert keys(problems) == [("scenes.transformers.model",)] and "does not exist" in str(problems[0])
+
+
+@pytest.mark.parametrize("model", ["", " ", "\t \n"], ids=["empty", "space", "whitespace"])
+def test_a_blank_openai_model_is_refused(model):
+    problems = cross_checks(_openai(model), environ={"OPENAI_API_KEY": "k"}, cuda_available=lambda: False, root=ROOT)
+    assert keys(problems) == [("scenes.openai.model",)]
+    assert str(problems[0]) == "scenes.openai.model: name the model the server serves"
+
+
+def test_check_command_takes_a_gguf_model_name_and_refuses_a_blank_one(tmp_path, capsys):
+    from pipeline.cli import main
+
+    path = tmp_path / "params.yaml"
+    for model, rc in (("/models/gemma-3-270m-it-Q8_0.gguf", 0), ("   ", 2)):
+        path.write_text(yaml.safe_dump({"scenes": {"backend": "openai", "openai": {"model": model, "api_key_env": None}}}))
+        assert main(["--params", str(path), "check"]) == rc
+        err = capsys.readouterr().err
+        assert ("scenes.openai.model: name the model the server serves" in err) == (rc == 2), err
 
 
 def test_paths_and_hub_ids():

@@ -199,6 +199,15 @@ def test_missing_key_variable_is_a_clear_error(monkeypatch, server):
         OpenAIChat(config(server.url).openai)
 
 
+def test_the_model_name_is_sent_as_given_and_a_blank_one_is_refused():
+    gguf = "/models/gemma-3-270m-it-Q8_0.gguf"  # llama.cpp's name for its model: a path on the server, not here
+    chat = OpenAIChat(OpenAIParams(model=gguf, api_key_env=None))
+    assert chat.body(Request("s1", 0, ({"role": "user", "content": "hi"},), 7))["model"] == gguf
+    for blank in ("", "  "):
+        with pytest.raises(ValueError, match="scenes.openai.model"):
+            OpenAIChat(OpenAIParams(model=blank, api_key_env=None))
+
+
 def test_cache_key_covers_sample_prompt_model_and_sampling():
     chat_params = OpenAIParams(model="m", api_key_env=None)
     chat = OpenAIChat(chat_params)
