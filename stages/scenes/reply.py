@@ -21,7 +21,9 @@ same file as their structured-output schema)::
 
 Text matching is case-insensitive and word-bounded, a hyphen counting as part of a word ("non-stick" does not
 name a "stick"). An object is named by its name or plural ("knives"; outside the catalog, a regular English
-plural). Where names overlap the longest wins: "measuring cup" names the measuring cup, not the cup.
+plural). Where names overlap the longest wins: "measuring cup" names the measuring cup, not the cup. A part is
+named only outside the objects' names and phrases, longest first too: "the pump soap dispenser" names no pump,
+"the bottle cap" names a bottle's part "bottle cap", and "lid knob" names that part, not also a part "lid".
 
 The record has the fields the template backend produces: ``{description, surface, objects: [{key, name, phrase,
 attributes, material, color, parts}], instructions: [{text, level, object_index, part}]}``.
@@ -167,14 +169,14 @@ def _parse(text: str, catalog: Catalog, limits: ReplyLimits, problems: _Problems
     if problems.errors:
         return None
     _check_text(data, limits, problems)
-    objects, terms = _objects(data["objects"], catalog, limits, problems)
+    objects, terms, phrases = _objects(data["objects"], catalog, limits, problems)
     description = _clean(data["description"])
     named, _ = _mentions(description, terms)
     for i, obj in enumerate(objects):
         if i not in named:
             problems.add("description_missing_object",
                          f"objects[{i}] {obj['name']!r} is not named in the description; name every object there")
-    instructions = _instructions(data["instructions"], objects, terms, problems)
+    instructions = _instructions(data["instructions"], objects, terms, phrases, problems)
     record = {"description": description, "surface": _clean(data["surface"]),
               "objects": objects, "instructions": instructions}
     if not problems.errors:
@@ -337,10 +339,6 @@ def _term_regex(term: str) -> re.Pattern:
     return re.compile(rf"(?<![\w-]){words}(?![\w-])", re.IGNORECASE)
 
 
-def _names(text: str, term: str) -> bool:
-    return _term_regex(term).search(text) is not None
-
-
 def _mentions(text: str, terms: list[tuple[str, int]]) -> tuple[set[int], str]:
     """The indices of the objects ``text`` names, and ``text`` with those names blanked out.
 
@@ -359,13 +357,14 @@ def _mentions(text: str, terms: list[tuple[str, int]]) -> tuple[set[int], str]:
 
 
 def _objects(raw: list[dict], catalog: Catalog, limits: ReplyLimits,
-             problems: _Problems) -> tuple[list[dict], list[tuple[str, int]]]:
-    """Normalised objects and their naming terms; adds the object-level problems."""
+             problems: _Problems) -> tuple[list[dict], list[tuple[str, int]], list[tuple[str, int]]]:
+    """Normalised objects, their naming terms (name, plural) and their phrases (with the plural form where
+    the phrase ends in the name); adds the object-level problems."""
     by_name: dict[str, tuple[str, str]] = {}  # name or plural -> (key, plural)
     for key, entry in catalog.objects.items():
         by_name.setdefault(entry.plural, (key, entry.plural))
         by_name[entry.name] = (key, entry.plural)
-    objects, terms, plurals = [], [], []
+    objects, terms, plurals, phrases = [], [], [], []
     for i, r in enumerate(raw):
         name = _noun(r["name"])
         key, plural = by_name.get(name, (None, _plural(name)))
@@ -380,6 +379,10 @@ def _objects(raw: list[dict], catalog: Catalog, limits: ReplyLimits,
         })
         plurals.append(plural)
         terms += [(name, i), (plural, i)]
+        phrase = objects[-1]["phrase"]
+        phrases.append((phrase, i))
+        if phrase.endswith(" " + name):
+            phrases.append((phrase[: -len(name)] + plural, i))
     for i, obj in enumerate(objects):
         where = f"objects[{i}]"
         name = obj["name"]
@@ -409,7 +412,28 @@ def _objects(raw: list[dict], catalog: Catalog, limits: ReplyLimits,
             if part in other_names:
                 problems.add("part_names_object", f"{pwhere} {part!r} of {name!r} is the name of another object "
                                                   "in the scene")
-    return objects, terms
+    return objects, terms, phrases
+
+
+def _parts_named(text: str, parts: list[str], blank: list[tuple[str, int]]) -> list[str]:
+    """The ``parts`` of one object that ``text`` names, in list order.
+
+    The parts' names and plurals are matched together with ``blank`` (every object's names, plurals and
+    phrases), longest first, each match blanked before shorter terms are tried, an object's term first at
+    equal length. So a part word inside a name or phrase names no part ("pump" in "the pump soap dispenser",
+    "handle" in "the mug with a handle"), a part that holds its object's name still names itself ("bottle cap"
+    of a bottle), and "lid knob" does not name "lid" too.
+    """
+    owner: dict[str, str | None] = {term: None for term, _ in blank}
+    for part in parts:
+        for term in (part, _plural(part)):
+            owner.setdefault(term, part)
+    found: set[str] = set()
+    for term in sorted(owner, key=lambda t: (-len(t), owner[t] is not None)):
+        text, n = _term_regex(term).subn(lambda m: "\0" * len(m.group()), text)
+        if n and owner[term] is not None:
+            found.add(owner[term])
+    return [p for p in parts if p in found]
 
 
 def _is_noun(s: str, max_words: int) -> bool:
@@ -417,7 +441,7 @@ def _is_noun(s: str, max_words: int) -> bool:
 
 
 def _instructions(raw: list[dict], objects: list[dict], terms: list[tuple[str, int]],
-                  problems: _Problems) -> list[dict]:
+                  phrases: list[tuple[str, int]], problems: _Problems) -> list[dict]:
     """Normalised instructions; adds the instruction problems, and one per object left without instruction."""
     out = []
     for k, r in enumerate(raw):
@@ -438,7 +462,7 @@ def _instructions(raw: list[dict], objects: list[dict], terms: list[tuple[str, i
                                          f"(its parts: {', '.join(obj['parts'])})")
             continue
         out.append({"text": text, "level": level, "object_index": j, "part": part})
-        named, rest = _mentions(text, terms)
+        named, _ = _mentions(text, terms)
         if j not in named:
             if named:
                 other = objects[min(named)]["name"]
@@ -448,7 +472,7 @@ def _instructions(raw: list[dict], objects: list[dict], terms: list[tuple[str, i
                 problems.add("instruction_missing_object", f"{where}.text {text!r} does not name its object "
                                                            f"{obj['name']!r}")
             continue
-        parts_named = [p for p in obj["parts"] if _names(rest, p) or _names(rest, _plural(p))]
+        parts_named = _parts_named(text, obj["parts"], terms + phrases)
         if level == "part" and part not in parts_named:
             problems.add("instruction_missing_part", f"{where}.text {text!r} is part-level but does not name the "
                                                      f"part {part!r}")

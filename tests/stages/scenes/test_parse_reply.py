@@ -304,3 +304,82 @@ def test_template_scenes_round_trip(config):
     for i in range(120):
         scene = backend.generate(i, np.random.default_rng(i))
         assert parse_reply(to_reply(scene)) == scene
+
+
+# --- part words inside names and phrases (issue 16) -------------------------------------------------------------
+def _scene(objects: list[dict], description: str, instructions: list[dict]) -> str:
+    return json.dumps({"description": description, "surface": "a bathroom counter", "objects": objects,
+                       "instructions": instructions})
+
+
+def _ins(text: str, index: int, level: str = "object", part: str | None = None) -> dict:
+    return {"text": text, "object_index": index, "level": level, "part": part}
+
+
+# catalog objects whose own attribute is also one of their parts: an LLM may well write "a pump soap dispenser"
+DISPENSER = {"name": "soap dispenser", "phrase": "pump soap dispenser", "parts": ["body", "pump"], "attributes": ["pump"]}
+SPRAYER = {"name": "spray bottle", "phrase": "trigger spray bottle", "parts": ["body", "trigger", "head"],
+           "attributes": ["trigger"]}
+TWO = "A pump soap dispenser stands beside a trigger spray bottle on the bathroom counter."
+
+
+def test_a_part_word_in_the_objects_own_phrase_is_no_part_named():
+    reply = _scene([DISPENSER, SPRAYER], TWO, [_ins("Hand me the pump soap dispenser.", 0),
+                                               _ins("Pass me the trigger spray bottle.", 1)])
+    scene = parse_reply(reply)  # was level_mismatch: "names the part 'pump'"
+    assert [(i["level"], i["part"]) for i in scene["instructions"]] == [("object", "body"), ("object", "body")]
+    assert [o["key"] for o in scene["objects"]] == ["soap_dispenser", "spray_bottle"]
+    plural = _scene([DISPENSER, SPRAYER], TWO, [_ins("Hand me one of the pump soap dispensers.", 0),
+                                                _ins("Pass me the trigger spray bottle.", 1)])
+    assert reply_errors(plural) == []  # the phrase with the object's plural
+
+
+def test_the_phrase_still_lets_a_part_be_named_beside_it():
+    for text in ("Press the pump of the pump soap dispenser.", "Pick up the soap dispenser by its pump."):
+        reply = _scene([DISPENSER, SPRAYER], TWO, [_ins(text, 0, "part", "pump"), _ins("Pass me the spray bottle.", 1)])
+        assert parse_reply(reply)["instructions"][0]["part"] == "pump"
+    mismatch = _scene([DISPENSER, SPRAYER], TWO, [_ins("Hand me the pump soap dispenser by its pump.", 0),
+                                                  _ins("Pass me the spray bottle.", 1)])
+    assert refusal(mismatch).reason == "level_mismatch"
+    # a part-level instruction whose part word is only the phrase's attribute names no part (accepted before)
+    only_phrase = _scene([DISPENSER, SPRAYER], TWO, [_ins("Pick up the pump soap dispenser.", 0, "part", "pump"),
+                                                     _ins("Pass me the spray bottle.", 1)])
+    e = refusal(only_phrase)
+    assert e.reason == "instruction_missing_part" and "'pump'" in e.detail
+
+
+def test_a_part_word_in_another_objects_phrase_is_no_part_named():
+    kettle = {"name": "kettle", "phrase": "steel kettle", "parts": ["handle", "body", "spout", "lid"]}
+    mug = {"name": "mug", "phrase": "mug with a handle", "parts": ["handle", "body"]}
+    reply = _scene([kettle, mug], "A steel kettle stands beside a mug with a handle on the bathroom counter.",
+                   [_ins("Hand me the steel kettle beside the mug with a handle.", 0),
+                    _ins("Pass me the mug with a handle.", 1)])
+    assert reply_errors(reply) == []  # was level_mismatch twice: the mug's "handle" for the kettle and the mug
+
+
+def test_a_part_that_holds_its_objects_name_is_named_by_it():
+    bottle = {"name": "bottle", "phrase": "green glass bottle", "parts": ["body", "neck", "bottle cap"]}
+    mug = {"name": "mug", "phrase": "white ceramic mug", "parts": ["handle", "body"]}
+    description = "A green glass bottle stands beside a white ceramic mug on the bathroom counter."
+    reply = _scene([bottle, mug], description, [_ins("Twist off the bottle cap.", 0, "part", "bottle cap"),
+                                                _ins("Hand me the green glass bottle.", 0),
+                                                _ins("Pass me the white ceramic mug.", 1)])
+    assert reply_errors(reply) == []  # was instruction_missing_part: "bottle" was blanked inside "bottle cap"
+    caps = _scene([bottle, mug], description, [_ins("Hand me the bottle by its bottle cap.", 0),
+                                               _ins("Pass me the white ceramic mug.", 1)])
+    e = refusal(caps)
+    assert e.reason == "level_mismatch" and "'bottle cap'" in e.detail
+
+
+def test_a_longer_part_is_matched_before_a_part_inside_it():
+    pot = {"name": "cooking pot", "phrase": "cooking pot", "parts": ["handle", "lid", "lid knob", "body"]}
+    mug = {"name": "mug", "phrase": "white ceramic mug", "parts": ["handle", "body"]}
+    description = "A cooking pot stands beside a white ceramic mug on the bathroom counter."
+
+    def with_first(ins: dict) -> str:
+        return _scene([pot, mug], description, [ins, _ins("Pass me the white ceramic mug.", 1)])
+
+    assert reply_errors(with_first(_ins("Lift the cooking pot by the lid knob.", 0, "part", "lid knob"))) == []
+    assert reply_errors(with_first(_ins("Lift the lid of the cooking pot.", 0, "part", "lid"))) == []
+    e = refusal(with_first(_ins("Lift the cooking pot by the lid knob.", 0, "part", "lid")))
+    assert e.reason == "instruction_missing_part"  # the text names "lid knob", not the lid (accepted before)
