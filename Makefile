@@ -11,7 +11,7 @@ export HF_HUB_OFFLINE := 1
 export TOKENIZERS_PARALLELISM := false
 export PATH := $(CURDIR)/$(BIN):$(PATH)
 
-.PHONY: install repro test test-fast test-gemma lock-check bench clean train-data train-grasp
+.PHONY: install repro repro-check test test-fast test-gemma lock-check bench clean train-data train-grasp
 
 $(STAMP): pyproject.toml requirements.lock
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -32,6 +32,12 @@ test-fast: $(STAMP)
 # The committed dvc.lock must match the committed code and params (refresh: make repro, commit dvc.lock).
 lock-check: $(STAMP)
 	$(BIN)/python .ci/check_lock.py
+
+# Recompute the DAG here and fail when an output hash moves from the committed dvc.lock (CI runs it on a
+# fresh clone, so a machine whose CPU differs from the committer's must give the same bytes).
+repro-check: $(STAMP)
+	dvc repro
+	$(BIN)/python .ci/check_outputs.py
 
 # Opt-in: the transformers scenes backend on the real gemma-3-270m GGUF (a few minutes on a CPU).
 test-gemma: $(STAMP)

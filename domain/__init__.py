@@ -2,8 +2,13 @@
 categories (:mod:`domain.catalog`), the image, depth and mask codecs (:mod:`domain.images`,
 :mod:`domain.masks`), the sentence embeddings that map free text to categories
 (:mod:`domain.text_embed`) and the grasp-rectangle geometry (closing segments, corners:
-:mod:`domain.grasp_rect`). Nothing here imports :mod:`pipeline` or :mod:`stages`.
+:mod:`domain.grasp_rect`). Nothing here imports :mod:`pipeline` or :mod:`stages`. Its import fixes
+what the numerical libraries may choose at run time (:mod:`domain.numerics`) before any of them loads.
 """
+
+from domain import numerics
+
+numerics.pin()
 
 
 def _opencv_one_thread() -> None:

@@ -312,7 +312,9 @@ class RayExecutor(Executor):
         if not ray.is_initialized():
             p = self.params
             kwargs: dict[str, Any] = {"log_to_driver": False, "configure_logging": False}
-            env = {k: os.environ[k] for k in ("OMP_NUM_THREADS", "HF_HUB_OFFLINE", "TOKENIZERS_PARALLELISM") if k in os.environ}
+            from domain.numerics import worker_env  # the same kernels on every node (domain/numerics.py)
+
+            env = {**worker_env(), **{k: os.environ[k] for k in ("HF_HUB_OFFLINE", "TOKENIZERS_PARALLELISM") if k in os.environ}}
             kwargs["runtime_env"] = {"env_vars": env}
             if p.address is None:
                 kwargs["include_dashboard"] = p.include_dashboard
