@@ -11,7 +11,7 @@ export HF_HUB_OFFLINE := 1
 export TOKENIZERS_PARALLELISM := false
 export PATH := $(CURDIR)/$(BIN):$(PATH)
 
-.PHONY: install repro repro-check test test-fast test-gemma lock-check bench clean train-data train-grasp
+.PHONY: install fetch repro repro-check test test-fast test-gemma lock-check bench clean train-data train-grasp
 
 $(STAMP): pyproject.toml requirements.lock
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -32,6 +32,13 @@ test-fast: $(STAMP)
 # The committed dvc.lock must match the committed code and params (refresh: make repro, commit dvc.lock).
 lock-check: $(STAMP)
 	$(BIN)/python .ci/check_lock.py
+
+# Runs and tests are offline (HF_HUB_OFFLINE=1 above): a hub model that a foundation-model backend names is
+# fetched once, into the hub cache (then its hub id works offline) or with DIR= into a folder to name instead.
+#   make fetch MODEL=stabilityai/sd-turbo [REVISION=<commit>] [DIR=models/hub/sd-turbo]
+fetch: $(STAMP)
+	@test -n "$(MODEL)" || { echo "usage: make fetch MODEL=<hub id> [REVISION=<commit>] [DIR=<folder>]" >&2; exit 2; }
+	HF_HUB_OFFLINE=0 $(BIN)/hf download $(MODEL) $(if $(REVISION),--revision $(REVISION)) $(if $(DIR),--local-dir $(DIR))
 
 # Recompute the DAG here and fail when an output hash moves from the committed dvc.lock (CI runs it on a
 # fresh clone, so a machine whose CPU differs from the committer's must give the same bytes).

@@ -7,9 +7,9 @@ instead of an hour into a run:
 - each stage's own rules, from its :meth:`pipeline.stage.Stage.check` hook, which sees its config, every
   stage's config (for rules across stages) and the environment: a render backend that draws no masks with a
   ground backend that needs them, a chat server without its model name or key, ...;
-- a model path of a selected backend that does not exist (paths only: a hub id is looked up by the
-  backend when it loads; a field marked :data:`NOT_A_PATH`, such as a chat server's model name, is never
-  read as a path);
+- a model path of a selected backend that does not exist, or, when runs are offline (``HF_HUB_OFFLINE``, as
+  ``make`` and the CLI set it), a hub id that is not in the local hub cache (fetch it first: ``make
+  fetch``); a field marked :data:`NOT_A_PATH`, such as a chat server's model name, is never read as either;
 - ``device: cuda`` asked for where torch sees no CUDA device.
 
 Only the backends a stage has selected are checked for paths and devices: a bad path under an unused
@@ -48,23 +48,28 @@ def looks_like_path(value: str) -> bool:
         ".safetensors", ".gguf", ".bin", ".pt", ".pth", ".onnx")
 
 
-def _selected_sections(stage: str, config: Any) -> Iterable[tuple[str, Any]]:
-    """(key prefix, dataclass) of the parts of a stage config in use: the top level, and the sub-sections
-    that belong to the selected backend (a field named like the backend, or like a part of its name:
-    ``owlv2-sam`` selects ``owlv2`` and ``sam``) or to no backend at all (e.g. ``render.depth``)."""
+def _selected_sections(stage: str, config: Any) -> Iterable[tuple[str, Any, bool]]:
+    """(key prefix, dataclass, loaded) of the parts of a stage config in use: the top level, and the
+    sub-sections that belong to the selected backend (a field named like the backend, or like a part of its
+    name: ``owlv2-sam`` selects ``owlv2`` and ``sam``) or to no backend at all (e.g. ``render.depth``).
+    ``loaded``: the section's models are surely loaded (the top level, the backend's own sections, and the
+    backend-less ones under a backend that loads models: ``ground.clipseg`` under ``owlv2-sam``)."""
+    from stages import get_stage
+
     backend = getattr(config, "backend", None)
-    yield stage, config
+    yield stage, config, True
     if not is_dataclass(config):
         return
     names = _name_parts(backend) if backend else set()
     backends = _backend_names(stage)
+    loads = backend in get_stage(stage).model_backends
     for f in fields(config):
         value = getattr(config, f.name)
         if not is_dataclass(value):
             continue
         if f.name in backends and f.name not in names:
             continue  # another backend's settings
-        yield f"{stage}.{f.name}", value
+        yield f"{stage}.{f.name}", value, f.name in names or loads
 
 
 def _backend_names(stage: str) -> set[str]:
@@ -111,12 +116,17 @@ def cross_checks(configs: Mapping[str, Any], environ: Mapping[str, str] = os.env
         problems += get_stage(stage).check(config, configs, environ)
     wants_cuda = []
     for stage, config in configs.items():
-        for prefix, section in _selected_sections(stage, config):
+        for prefix, section, loaded in _selected_sections(stage, config):
             if not is_dataclass(section):
                 continue
             for key, value in _paths(prefix, section):
-                if looks_like_path(value) and not _resolve(value, root).exists():
-                    problems.append(Problem((key,), f"{value} does not exist"))
+                if looks_like_path(value) or _resolve(value, root).exists():
+                    if not _resolve(value, root).exists():
+                        problems.append(Problem((key,), f"{value} does not exist"))
+                elif loaded and _offline(environ) and not _in_hub_cache(value, getattr(section, "revision", None)):
+                    problems.append(Problem((key,), f"{value} is a hub id that is not in the hub cache, and runs "
+                                                    f"are offline (HF_HUB_OFFLINE): fetch it first, make fetch "
+                                                    f"MODEL={value}, or name a local folder"))
             wants_cuda += [key for key, value in _devices(prefix, section) if value.startswith("cuda")]
     if wants_cuda:
         available = cuda_available or _cuda_available
@@ -124,6 +134,26 @@ def cross_checks(configs: Mapping[str, Any], environ: Mapping[str, str] = os.env
             problems.append(Problem(tuple(wants_cuda), "asks for CUDA, and torch sees no CUDA device here "
                                                        "(use device: auto or cpu)"))
     return problems
+
+
+def _offline(environ: Mapping[str, str]) -> bool:
+    return environ.get("HF_HUB_OFFLINE", "").strip().lower() in ("1", "true", "yes", "on")
+
+
+def _in_hub_cache(repo_id: str, revision: str | None) -> bool:
+    """Whether the local hub cache holds a snapshot of ``repo_id`` (at ``revision``, else its main ref)."""
+    try:
+        from huggingface_hub import snapshot_download
+        from huggingface_hub.errors import LocalEntryNotFoundError
+    except ImportError:  # pragma: no cover - a dependency of transformers
+        return True  # nothing to look in: the backend's own loading reports it
+    try:
+        snapshot_download(repo_id, revision=revision or None, local_files_only=True)
+    except LocalEntryNotFoundError:
+        return False
+    except ValueError:  # not a valid repo id: the backend's own loading says what is wrong with it
+        return True
+    return True
 
 
 def _resolve(value: str, root: Path | None) -> Path:

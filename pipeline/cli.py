@@ -32,8 +32,6 @@ def _threads() -> None:
     imported (a model stage's setup, or its preload before a fork), so it is not imported here: a stage
     without a model does not pay the seconds of its import. Where it is imported already, it is told."""
     n = os.environ.setdefault("OMP_NUM_THREADS", "1")
-    os.environ.setdefault("HF_HUB_OFFLINE", "1")
-    os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
     torch = sys.modules.get("torch")
     if torch is not None:
         torch.set_num_threads(int(n))
@@ -233,6 +231,8 @@ def _convert_weights(args: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    os.environ.setdefault("HF_HUB_OFFLINE", "1")  # runs are offline: a hub model is fetched first (make fetch)
+    os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
     if args.command == "convert-weights":  # needs no params.yaml
         _threads()
         return _convert_weights(args)

@@ -38,7 +38,7 @@ def test_text_to_image_with_the_renderer_ground_backend_fails_naming_both_keys()
     c = configs()
     c["render"] = replace(c["render"], backend="diffusers",
                           diffusers=replace(c["render"].diffusers, model="stabilityai/sd-turbo"))
-    problems = cross_checks(c, cuda_available=lambda: False, root=ROOT)
+    problems = cross_checks(c, environ={}, cuda_available=lambda: False, root=ROOT)  # online: hub ids are fetched
     assert keys(problems) == [("render.backend", "ground.backend")]
     assert "draws no object masks" in str(problems[0])
 
@@ -137,6 +137,39 @@ def test_a_multi_model_backend_selects_its_sections_only():
     g = c["ground"]
     c["ground"] = replace(g, backend="owlv2-sam", owlv2=replace(g.owlv2, model="/nonexistent/owl"),
                           grounding_dino=replace(g.grounding_dino, model="/nonexistent/dino"))
-    assert keys(cross_checks(c, cuda_available=lambda: False, root=ROOT)) == [("ground.owlv2.model",)]
+    online = {}  # the hub ids of sam and clipseg are fetched when they load
+    assert keys(cross_checks(c, environ=online, cuda_available=lambda: False, root=ROOT)) == [("ground.owlv2.model",)]
     c["ground"] = replace(c["ground"], backend="grounding-dino-sam")
-    assert keys(cross_checks(c, cuda_available=lambda: False, root=ROOT)) == [("ground.grounding_dino.model",)]
+    assert keys(cross_checks(c, environ=online, cuda_available=lambda: False, root=ROOT)) == [
+        ("ground.grounding_dino.model",)]
+
+
+def _hub_cache(root: Path, repo_ids: list[str]) -> Path:
+    """A hub cache as huggingface_hub lays it out: models--org--name/refs/main and its snapshot folder."""
+    commit = "0123456789abcdef0123456789abcdef01234567"
+    for repo_id in repo_ids:
+        repo = root / f"models--{repo_id.replace('/', '--')}"
+        (repo / "refs").mkdir(parents=True)
+        (repo / "refs" / "main").write_text(commit)
+        (repo / "snapshots" / commit).mkdir(parents=True)
+        (repo / "snapshots" / commit / "config.json").write_text("{}")
+    return root
+
+
+def test_offline_a_hub_id_must_be_in_the_hub_cache(tmp_path):
+    params = tmp_path / "params.yaml"
+    params.write_text(yaml.safe_dump({"ground": {"backend": "owlv2-sam", "owlv2": {"model": "org/owl"},
+                                                 "sam": {"model": "org/sam"}, "clipseg": {"model": "org/clipseg"}}}))
+
+    def check(cached: list[str], offline: str = "1"):
+        env = {"PATH": "/usr/bin:/bin", "HF_HUB_OFFLINE": offline,
+               "HF_HUB_CACHE": str(_hub_cache(tmp_path / f"cache{len(cached)}{offline}", cached))}
+        return subprocess.run([sys.executable, "-m", "pipeline", "--params", str(params), "check"], cwd=ROOT,
+                              env=env, capture_output=True, text=True, timeout=120)
+
+    r = check(["org/owl", "org/sam", "org/clipseg"])
+    assert r.returncode == 0, r.stderr
+    r = check(["org/owl", "org/clipseg"])  # sam not fetched
+    assert r.returncode == 2 and "ground.sam.model: org/sam is a hub id that is not in the hub cache" in r.stderr
+    assert "make fetch MODEL=org/sam" in r.stderr and "ground.owlv2" not in r.stderr and "Traceback" not in r.stderr
+    assert check([], offline="0").returncode == 0  # online, the backends fetch what they load
