@@ -28,7 +28,8 @@ The closing table has one row per stage and fault: trials, how many kills landed
 running (``mid-run``), reruns byte-identical, partial chunks read as finished (must be 0), scratch
 entries the killed processes left in ``TMPDIR`` (the dedup stage spills token embeddings there; a
 SIGKILL cannot clean them), trials whose killed run left processes behind (still alive 1.3 s after the
-kill: pool workers; they are killed then, before the checks and the rerun), and the total time. The exit
+kill: pool workers; a zombie, exited and waiting for PID 1 to reap it, is not alive; they are killed then,
+before the checks and the rerun), and the total time. The exit
 status is 1 when any rerun differs or any partial chunk was read as finished. Everything runs on a copy of
 the code taken at the start (``--live-code``: the working tree's, which others may be editing).
 

@@ -287,6 +287,27 @@ class Trial:
         return self.rerun_rc == 0 and not self.diff
 
 
+def live_members(pgid: int) -> list[int]:
+    """The processes of process group ``pgid`` that have not exited. A zombie (exited, not yet reaped) is not
+    one: it runs nothing and holds no file, and an orphan's zombie waits for PID 1, which on some machines
+    reaps a second or two late. Without /proc: ``[pgid]`` while signal 0 reaches the group (zombies too)."""
+    if not Path("/proc/self/stat").exists():
+        try:
+            os.killpg(pgid, 0)
+        except (ProcessLookupError, PermissionError):
+            return []
+        return [pgid]
+    live = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            state, _ppid, pgrp = stat.read_text().rsplit(")", 1)[1].split()[:3]
+        except (OSError, IndexError, ValueError):
+            continue  # gone while listed
+        if int(pgrp) == pgid and state not in ("Z", "X"):
+            live.append(int(stat.parent.name))
+    return sorted(live)
+
+
 def sigkill_trial(ref: Reference, stage: str, seed: int, work: Path, window: tuple[float, float] | None = None,
                   after_first: tuple[float, float] | None = None, timeout: float = 300.0) -> Trial:
     """SIGKILL ``python -m pipeline run STAGE`` after a seeded random delay, check what it left, rerun it.
@@ -332,13 +353,15 @@ def sigkill_trial(ref: Reference, stage: str, seed: int, work: Path, window: tup
     trial.mid_run = alive and bool(written) and not complete <= written
     trial.detail += ("" if alive else " (had exited)") + f", {len(written)}/{len(complete)} output files"
     time.sleep(0.3)
-    with contextlib.suppress(ProcessLookupError, PermissionError):
-        os.killpg(proc.pid, 0)  # anyone left in the killed run's process group (its pool workers)?
+    if live_members(proc.pid):  # anyone left in the killed run's process group (its pool workers)?
         time.sleep(1.0)
-        os.killpg(proc.pid, 0)  # still there a second later: left running
-        trial.survivors = True
-        os.killpg(proc.pid, signal.SIGKILL)
-        time.sleep(0.2)
+        left = live_members(proc.pid)  # still there a second later: left running
+        if left:
+            trial.survivors = True
+            trial.detail += f", left running: pids {left}"
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            time.sleep(0.2)
     trial.violations = committed_violations(run, stage)
     r = subprocess.run(stage_cmd(stage), cwd=run, env=cli_env(tmp), capture_output=True, text=True, timeout=timeout)
     trial.rerun_rc, trial.rerun_err = r.returncode, r.stderr[-2000:]

@@ -119,6 +119,37 @@ def test_committed_violations_sees_a_manifest_over_partial_data(ref, tmp_path):
     assert any("chunk-00003.parquet has 4 rows, manifest says 5" in v for v in found)
 
 
+ZOMBIE_PARENT = """
+import os, sys, time
+child = os.fork()
+if child == 0:
+    os._exit(0)  # exits at once; its parent never reaps it
+print(child, flush=True)
+time.sleep(60)
+"""
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="reads /proc")
+def test_a_zombie_of_a_killed_run_is_not_counted_as_left_running():
+    """fault_harness.live_members: the group of a process that sleeps beside its unreaped, exited child."""
+    proc = subprocess.Popen([sys.executable, "-c", ZOMBIE_PARENT], stdout=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    try:
+        child = int(proc.stdout.readline())
+        deadline = time.monotonic() + 30
+        while Path(f"/proc/{child}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z":
+            assert time.monotonic() < deadline, "the child did not exit"
+            time.sleep(0.01)
+        assert fh.live_members(proc.pid) == [proc.pid]  # the sleeper; its zombie child is in the group too
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        assert fh.live_members(proc.pid) == []  # the zombie, now PID 1's to reap, may still be listed in /proc
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
 @pytest.mark.slow
 def test_no_process_of_a_killed_run_outlives_it(ref, tmp_path):
     """SIGKILL of `python -m pipeline run` (the stage's process, not its group): its pool workers must not go
@@ -137,9 +168,10 @@ def test_no_process_of_a_killed_run_outlives_it(ref, tmp_path):
         assert proc.poll() is None, "render finished before the kill"
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
-        time.sleep(3.0)
-        with pytest.raises(ProcessLookupError):
-            os.killpg(proc.pid, 0)  # no process is left in the killed run's group
+        deadline = time.monotonic() + 10
+        while fh.live_members(proc.pid) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert fh.live_members(proc.pid) == []  # no process is left in the killed run's group (zombies aside)
     finally:
         try:
             os.killpg(proc.pid, signal.SIGKILL)
