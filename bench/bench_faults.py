@@ -29,7 +29,8 @@ running (``mid-run``), reruns byte-identical, partial chunks read as finished (m
 entries the killed processes left in ``TMPDIR`` (the dedup stage spills token embeddings there; a
 SIGKILL cannot clean them), trials whose killed run left processes behind (still alive 1.3 s after the
 kill: pool workers; a zombie, exited and waiting for PID 1 to reap it, is not alive; they are killed then,
-before the checks and the rerun), and the total time. The exit
+before the checks and the rerun), the longest time from a kill until the last process of the killed run
+had exited (``exit s``, over the trials without survivors; polled every few ms), and the total time. The exit
 status is 1 when any rerun differs or any partial chunk was read as finished. Everything runs on a copy of
 the code taken at the start (``--live-code``: the working tree's, which others may be editing).
 
@@ -56,11 +57,17 @@ from fault_harness import (  # noqa: E402
 )
 
 
+def _longest(trials: list[Trial]) -> str:
+    times = [t.exit_s for t in trials if t.exit_s is not None]
+    return f"{max(times):.3f}" if times else "-"
+
+
 def table(trials: list[Trial]) -> str:
     rows = []
     keys = list(dict.fromkeys((t.fault, t.stage) for t in trials))
     head = (f"{'fault':8s} {'stage':9s} {'trials':>6s} {'mid-run':>7s} {'reruns byte-identical':>21s} "
-            f"{'partial chunks read as finished':>31s} {'scratch left':>12s} {'survivors':>9s} {'total s':>8s}")
+            f"{'partial chunks read as finished':>31s} {'scratch left':>12s} {'survivors':>9s} {'exit s':>6s} "
+            f"{'total s':>8s}")
     rows.append(head)
     rows.append("-" * len(head))
     for fault, stage in keys:
@@ -68,13 +75,13 @@ def table(trials: list[Trial]) -> str:
         mid = str(sum(t.mid_run for t in ts)) if fault == "sigkill" else "-"
         rows.append(f"{fault:8s} {stage:9s} {len(ts):6d} {mid:>7s} {sum(t.identical for t in ts):>15d}/{len(ts):<5d} "
                     f"{sum(len(t.violations) for t in ts):>31d} {sum(bool(t.scratch_left) for t in ts):>12d} "
-                    f"{sum(t.survivors for t in ts):>9d} {sum(t.seconds for t in ts):>8.1f}")
+                    f"{sum(t.survivors for t in ts):>9d} {_longest(ts):>6s} {sum(t.seconds for t in ts):>8.1f}")
     tot = trials
     rows.append("-" * len(head))
     rows.append(f"{'all':8s} {'':9s} {len(tot):6d} {sum(t.mid_run for t in tot):>7d} "
                 f"{sum(t.identical for t in tot):>15d}/{len(tot):<5d} {sum(len(t.violations) for t in tot):>31d} "
                 f"{sum(bool(t.scratch_left) for t in tot):>12d} {sum(t.survivors for t in tot):>9d} "
-                f"{sum(t.seconds for t in tot):>8.1f}")
+                f"{_longest(tot):>6s} {sum(t.seconds for t in tot):>8.1f}")
     return "\n".join(rows)
 
 

@@ -280,6 +280,7 @@ class Trial:
     rerun_err: str = ""
     scratch_left: list[str] = dataclasses.field(default_factory=list)
     survivors: bool = False
+    exit_s: float | None = None  # from the kill until the killed run's last process had exited (None: survivors)
     seconds: float = 0.0
 
     @property
@@ -344,6 +345,7 @@ def sigkill_trial(ref: Reference, stage: str, seed: int, work: Path, window: tup
             time.sleep(0.002)
         trial.detail = f"kill {delay:.2f}s after the first output ({t1 - t0:.2f}s)"
     alive = proc.poll() is None
+    t_kill = time.perf_counter()
     if alive:
         os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
@@ -352,16 +354,18 @@ def sigkill_trial(ref: Reference, stage: str, seed: int, work: Path, window: tup
     complete = {p for p in ref.outputs(stage) if compared(p)}
     trial.mid_run = alive and bool(written) and not complete <= written
     trial.detail += ("" if alive else " (had exited)") + f", {len(written)}/{len(complete)} output files"
-    time.sleep(0.3)
-    if live_members(proc.pid):  # anyone left in the killed run's process group (its pool workers)?
-        time.sleep(1.0)
-        left = live_members(proc.pid)  # still there a second later: left running
-        if left:
-            trial.survivors = True
-            trial.detail += f", left running: pids {left}"
-            with contextlib.suppress(ProcessLookupError, PermissionError):
-                os.killpg(proc.pid, signal.SIGKILL)
-            time.sleep(0.2)
+    while live_members(proc.pid) and time.perf_counter() - t_kill < 1.3:  # its pool workers, say
+        time.sleep(0.005)
+    left = live_members(proc.pid)
+    if left:  # still there 1.3 s after the kill: left running
+        trial.survivors = True
+        trial.detail += f", left running: pids {left}"
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        time.sleep(0.2)
+    else:
+        trial.exit_s = time.perf_counter() - t_kill
+        trial.detail += f", all its processes gone {trial.exit_s:.3f}s after the kill"
     trial.violations = committed_violations(run, stage)
     r = subprocess.run(stage_cmd(stage), cwd=run, env=cli_env(tmp), capture_output=True, text=True, timeout=timeout)
     trial.rerun_rc, trial.rerun_err = r.returncode, r.stderr[-2000:]
