@@ -288,10 +288,27 @@ class Trial:
         return self.rerun_rc == 0 and not self.diff
 
 
+def running(pid: int) -> bool:
+    """Whether process ``pid`` has a thread that has not exited. A zombie (exited, not yet reaped) has none:
+    it runs nothing and holds no file. Its main thread alone does not tell: it shows Z as soon as it has
+    exited itself, while the process's other threads may still hold its files."""
+    try:
+        tasks = list(Path(f"/proc/{pid}/task").iterdir())
+    except OSError:
+        return False
+    for task in tasks:
+        try:
+            if (task / "stat").read_text().rsplit(")", 1)[1].split()[0] not in ("Z", "X"):
+                return True
+        except (OSError, IndexError):
+            continue  # gone while listed
+    return False
+
+
 def live_members(pgid: int) -> list[int]:
-    """The processes of process group ``pgid`` that have not exited. A zombie (exited, not yet reaped) is not
-    one: it runs nothing and holds no file, and an orphan's zombie waits for PID 1, which on some machines
-    reaps a second or two late. Without /proc: ``[pgid]`` while signal 0 reaches the group (zombies too)."""
+    """The processes of process group ``pgid`` that are :func:`running` (an orphan's zombie waits for PID 1,
+    which on some machines reaps a second or two late). Without /proc: ``[pgid]`` while signal 0 reaches
+    the group (zombies too)."""
     if not Path("/proc/self/stat").exists():
         try:
             os.killpg(pgid, 0)
@@ -301,10 +318,10 @@ def live_members(pgid: int) -> list[int]:
     live = []
     for stat in Path("/proc").glob("[0-9]*/stat"):
         try:
-            state, _ppid, pgrp = stat.read_text().rsplit(")", 1)[1].split()[:3]
+            pgrp = int(stat.read_text().rsplit(")", 1)[1].split()[2])
         except (OSError, IndexError, ValueError):
             continue  # gone while listed
-        if int(pgrp) == pgid and state not in ("Z", "X"):
+        if pgrp == pgid and running(int(stat.parent.name)):
             live.append(int(stat.parent.name))
     return sorted(live)
 
