@@ -199,28 +199,65 @@ class SerialExecutor(Executor):
 _WORKER: WorkerState | None = None
 
 
-def _pool_init(blob: bytes, data_dir: str, out_dir: str) -> None:
+def _pool_init(blob: bytes, data_dir: str, out_dir: str, parent: int, bound: bool) -> None:
     global _WORKER
     from pipeline.locks import close_inherited
 
     close_inherited()  # forked: the run's workspace lock is the run's, not this worker's
-    _exit_with_parent()
+    _die_with_parent(parent, bound)
     _WORKER = make_worker_state(blob, data_dir, out_dir)
 
 
-def _exit_with_parent(poll_s: float = 0.5) -> None:
-    """Stop this worker when the process that started it is gone (killed, say): a pool worker's queue
-    never reports end-of-file (every worker holds its writing end), so it would otherwise wait forever. A
-    chunk it was writing is left as temp files, which the next run removes."""
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+PR_GET_PDEATHSIG = 2
+
+
+def _prctl(option: int, arg: Any) -> int:
+    import ctypes
+
+    libc = ctypes.CDLL(None, use_errno=True)
+    return libc.prctl(ctypes.c_int(option), arg, ctypes.c_ulong(0), ctypes.c_ulong(0), ctypes.c_ulong(0))
+
+
+def death_signal() -> int:
+    """The signal this process gets when its parent dies (PR_GET_PDEATHSIG; 0: none or not Linux)."""
+    import ctypes
+    import sys
+
+    if sys.platform != "linux":
+        return 0
+    sig = ctypes.c_int(0)
+    return sig.value if _prctl(PR_GET_PDEATHSIG, ctypes.byref(sig)) == 0 else 0
+
+
+def _die_with_parent(parent: int, bound: bool) -> None:
+    """End this worker when the run that started it (pid ``parent``) ends, however it ends: a worker that
+    outlived a killed run would go on writing into the folder its rerun writes, or idle forever (its
+    queue never reports end-of-file: every worker holds its writing end).
+
+    On Linux (``bound``: the pool was started from the main thread) the kernel sends SIGKILL when the
+    parent dies (PR_SET_PDEATHSIG). It fires when the *thread* that started the worker ends, which for the
+    main thread is when the process does; concurrent.futures starts every worker in the thread that
+    calls ``submit`` (Python 3.11: all at the first submit under fork, on demand under spawn), so a pool
+    opened from another thread is not bound and is reopened when used from the main thread (see
+    :meth:`LocalPoolExecutor._open`). The parent may have died before the request: then this process
+    already has another parent, and exits. Elsewhere, or unbound, a watcher thread polls the parent pid.
+    A chunk it was writing is left as temp files, which the next run removes."""
+    import ctypes
+    import signal
+    import sys
     import threading
 
-    parent = os.getppid()
+    if bound and sys.platform == "linux" and _prctl(PR_SET_PDEATHSIG, ctypes.c_ulong(signal.SIGKILL)) == 0:
+        if os.getppid() != parent:
+            os._exit(1)
+        return
 
     def watch() -> None:
         while True:
-            time.sleep(poll_s)
             if os.getppid() != parent:
                 os._exit(1)
+            time.sleep(0.5)
 
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
@@ -238,7 +275,9 @@ class LocalPoolExecutor(Executor):
     calling thread, so a lock another thread held would stay locked in the child forever), else spawned.
     A forked worker starts at once with the project already imported, and with what the stage's
     :meth:`~pipeline.runner.Stage.preload` imports (torch, for a model); a spawned one imports it all again
-    (a second or two each for torch and the stage)."""
+    (a second or two each for torch and the stage).
+
+    Workers end with the process that started them, killed or not (:func:`_die_with_parent`)."""
 
     name = "local"
 
@@ -251,15 +290,18 @@ class LocalPoolExecutor(Executor):
     def _open(self, stage, data_dir, out_dir, blob, n: int):
         import concurrent.futures as cf
         import multiprocessing as mp
+        import threading
 
-        key = (blob, str(data_dir), str(out_dir))
+        # workers are started by the thread that submits: bound to this process's life from the main thread only
+        bound = threading.current_thread() is threading.main_thread()
+        key = (blob, str(data_dir), str(out_dir), bound)
         if self._pool is not None and self._key == key:
             return self._pool
         self.close()
         if start_method() == "fork":
             stage.preload()  # forked workers inherit what it imports (it may start a thread: checked again below)
         self._pool = cf.ProcessPoolExecutor(n, mp_context=mp.get_context(start_method()), initializer=_pool_init,
-                                            initargs=(blob, str(data_dir), str(out_dir)))
+                                            initargs=(blob, str(data_dir), str(out_dir), os.getpid(), bound))
         self._key = key
         return self._pool
 
