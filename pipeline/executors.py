@@ -199,11 +199,12 @@ class SerialExecutor(Executor):
 _WORKER: WorkerState | None = None
 
 
-def _pool_init(blob: bytes, data_dir: str, out_dir: str, parent: int, bound: bool) -> None:
-    global _WORKER
-    from pipeline.locks import close_inherited
+_RUN_LOCKS: Any = None  # the run's workspace locks, held by this worker too (pipeline.locks.WorkerLocks)
 
-    close_inherited()  # forked: the run's workspace lock is the run's, not this worker's
+
+def _pool_init(blob: bytes, data_dir: str, out_dir: str, parent: int, bound: bool, locks: Any) -> None:
+    global _WORKER, _RUN_LOCKS
+    _RUN_LOCKS = locks  # kept open for this worker's life: the data directory stays locked while it lives
     _die_with_parent(parent, bound)
     _WORKER = make_worker_state(blob, data_dir, out_dir)
 
@@ -277,7 +278,9 @@ class LocalPoolExecutor(Executor):
     :meth:`~pipeline.runner.Stage.preload` imports (torch, for a model); a spawned one imports it all again
     (a second or two each for torch and the stage).
 
-    Workers end with the process that started them, killed or not (:func:`_die_with_parent`)."""
+    Workers end with the process that started them, killed or not (:func:`_die_with_parent`), and hold
+    its workspace lock (:mod:`pipeline.locks`) while they live: no rerun takes the data directory while a
+    worker of the last run could still write into it."""
 
     name = "local"
 
@@ -292,6 +295,8 @@ class LocalPoolExecutor(Executor):
         import multiprocessing as mp
         import threading
 
+        from pipeline.locks import for_workers
+
         # workers are started by the thread that submits: bound to this process's life from the main thread only
         bound = threading.current_thread() is threading.main_thread()
         key = (blob, str(data_dir), str(out_dir), bound)
@@ -301,7 +306,8 @@ class LocalPoolExecutor(Executor):
         if start_method() == "fork":
             stage.preload()  # forked workers inherit what it imports (it may start a thread: checked again below)
         self._pool = cf.ProcessPoolExecutor(n, mp_context=mp.get_context(start_method()), initializer=_pool_init,
-                                            initargs=(blob, str(data_dir), str(out_dir), os.getpid(), bound))
+                                            initargs=(blob, str(data_dir), str(out_dir), os.getpid(), bound,
+                                                      for_workers()))
         self._key = key
         return self._pool
 
