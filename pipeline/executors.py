@@ -205,7 +205,7 @@ _RUN_LOCKS: Any = None  # the run's workspace locks, held by this worker too (pi
 def _pool_init(blob: bytes, data_dir: str, out_dir: str, parent: int, bound: bool, locks: Any) -> None:
     global _WORKER, _RUN_LOCKS
     _RUN_LOCKS = locks  # kept open for this worker's life: the data directory stays locked while it lives
-    _die_with_parent(parent, bound)
+    die_with_parent(parent, bound)
     _WORKER = make_worker_state(blob, data_dir, out_dir)
 
 
@@ -231,10 +231,10 @@ def death_signal() -> int:
     return sig.value if _prctl(PR_GET_PDEATHSIG, ctypes.byref(sig)) == 0 else 0
 
 
-def _die_with_parent(parent: int, bound: bool) -> None:
-    """End this worker when the run that started it (pid ``parent``) ends, however it ends: a worker that
-    outlived a killed run would go on writing into the folder its rerun writes, or idle forever (its
-    queue never reports end-of-file: every worker holds its writing end).
+def die_with_parent(parent: int, bound: bool) -> None:
+    """End this process (a pool worker) when the run that started it (pid ``parent``) ends, however it
+    ends: a worker that outlived a killed run would go on writing into the folder its rerun writes, or
+    idle forever (its queue never reports end-of-file: every worker holds its writing end).
 
     On Linux (``bound``: the pool was started from the main thread) the kernel sends SIGKILL when the
     parent dies (PR_SET_PDEATHSIG). It fires when the *thread* that started the worker ends, which for the
@@ -278,7 +278,7 @@ class LocalPoolExecutor(Executor):
     :meth:`~pipeline.runner.Stage.preload` imports (torch, for a model); a spawned one imports it all again
     (a second or two each for torch and the stage).
 
-    Workers end with the process that started them, killed or not (:func:`_die_with_parent`), and hold
+    Workers end with the process that started them, killed or not (:func:`die_with_parent`), and hold
     its workspace lock (:mod:`pipeline.locks`) while they live: no rerun takes the data directory while a
     worker of the last run could still write into it."""
 

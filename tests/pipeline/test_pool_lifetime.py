@@ -1,5 +1,5 @@
 """A local pool's workers live no longer than the run that started them, and hold its workspace lock while
-they live (pipeline/executors.py ``_die_with_parent``, pipeline/locks.py): a SIGKILLed run's workers are
+they live (pipeline/executors.py ``die_with_parent``, pipeline/locks.py): a SIGKILLed run's workers are
 gone soon after it, and no run takes the data directory while a process of the previous one lives."""
 
 from __future__ import annotations
@@ -75,8 +75,8 @@ def test_workers_started_from_another_thread_are_not_bound_to_it(tmp_path, monke
 def test_a_worker_whose_parent_died_before_it_was_bound_exits(bound):
     """The parent pid the pool recorded is not this process's parent any more: the worker exits at once
     (bound: right after the prctl; not bound: on the watcher's first look)."""
-    code = ("import time\nfrom pipeline.executors import _die_with_parent\n"
-            f"_die_with_parent(1, {bound})\ntime.sleep(30)\nprint('still here')\n")
+    code = ("import time\nfrom pipeline.executors import die_with_parent\n"
+            f"die_with_parent(1, {bound})\ntime.sleep(30)\nprint('still here')\n")
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert r.returncode == 1 and "still here" not in r.stdout, r.stderr[-2000:]
 
