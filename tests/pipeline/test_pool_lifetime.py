@@ -46,7 +46,7 @@ def _wait_until(cond, timeout: float, what: str) -> None:
 
 
 @pytest.mark.parametrize("method", ["fork", "spawn"])
-def test_workers_of_a_pool_opened_from_the_main_thread_die_with_it(tmp_path, monkeypatch, method):
+def test_workers_of_a_pool_opened_from_the_main_thread_are_bound_to_its_life(tmp_path, monkeypatch, method):
     monkeypatch.setattr("pipeline.executors.start_method", lambda: method)
     pool = LocalPoolExecutor(2)
     got = list(pool.map(_Stage(), tmp_path, tmp_path, [_Whoami(), _Whoami()]))
