@@ -280,11 +280,50 @@ class Trial:
     rerun_err: str = ""
     scratch_left: list[str] = dataclasses.field(default_factory=list)
     survivors: bool = False
+    exit_s: float | None = None  # from the kill until the killed run's last process had exited (None: survivors)
     seconds: float = 0.0
 
     @property
     def identical(self) -> bool:
         return self.rerun_rc == 0 and not self.diff
+
+
+def running(pid: int) -> bool:
+    """Whether process ``pid`` has a thread that has not exited. A zombie (exited, not yet reaped) has none:
+    it runs nothing and holds no file. Its main thread alone does not tell: it shows Z as soon as it has
+    exited itself, while the process's other threads may still hold its files."""
+    try:
+        tasks = list(Path(f"/proc/{pid}/task").iterdir())
+    except OSError:
+        return False
+    for task in tasks:
+        try:
+            if (task / "stat").read_text().rsplit(")", 1)[1].split()[0] not in ("Z", "X"):
+                return True
+        except (OSError, IndexError):
+            continue  # gone while listed
+    return False
+
+
+def live_members(pgid: int) -> list[int]:
+    """The processes of process group ``pgid`` that are :func:`running` (an orphan's zombie waits for PID 1,
+    which on some machines reaps a second or two late). Without /proc: ``[pgid]`` while signal 0 reaches
+    the group (zombies too)."""
+    if not Path("/proc/self/stat").exists():
+        try:
+            os.killpg(pgid, 0)
+        except (ProcessLookupError, PermissionError):
+            return []
+        return [pgid]
+    live = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            pgrp = int(stat.read_text().rsplit(")", 1)[1].split()[2])
+        except (OSError, IndexError, ValueError):
+            continue  # gone while listed
+        if pgrp == pgid and running(int(stat.parent.name)):
+            live.append(int(stat.parent.name))
+    return sorted(live)
 
 
 def sigkill_trial(ref: Reference, stage: str, seed: int, work: Path, window: tuple[float, float] | None = None,
@@ -323,6 +362,7 @@ def sigkill_trial(ref: Reference, stage: str, seed: int, work: Path, window: tup
             time.sleep(0.002)
         trial.detail = f"kill {delay:.2f}s after the first output ({t1 - t0:.2f}s)"
     alive = proc.poll() is None
+    t_kill = time.perf_counter()
     if alive:
         os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
@@ -331,14 +371,18 @@ def sigkill_trial(ref: Reference, stage: str, seed: int, work: Path, window: tup
     complete = {p for p in ref.outputs(stage) if compared(p)}
     trial.mid_run = alive and bool(written) and not complete <= written
     trial.detail += ("" if alive else " (had exited)") + f", {len(written)}/{len(complete)} output files"
-    time.sleep(0.3)
-    with contextlib.suppress(ProcessLookupError, PermissionError):
-        os.killpg(proc.pid, 0)  # anyone left in the killed run's process group (its pool workers)?
-        time.sleep(1.0)
-        os.killpg(proc.pid, 0)  # still there a second later: left running
+    while live_members(proc.pid) and time.perf_counter() - t_kill < 1.3:  # its pool workers, say
+        time.sleep(0.005)
+    left = live_members(proc.pid)
+    if left:  # still there 1.3 s after the kill: left running
         trial.survivors = True
-        os.killpg(proc.pid, signal.SIGKILL)
+        trial.detail += f", left running: pids {left}"
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(proc.pid, signal.SIGKILL)
         time.sleep(0.2)
+    else:
+        trial.exit_s = time.perf_counter() - t_kill
+        trial.detail += f", all its processes gone {trial.exit_s:.3f}s after the kill"
     trial.violations = committed_violations(run, stage)
     r = subprocess.run(stage_cmd(stage), cwd=run, env=cli_env(tmp), capture_output=True, text=True, timeout=timeout)
     trial.rerun_rc, trial.rerun_err = r.returncode, r.stderr[-2000:]
