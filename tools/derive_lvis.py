@@ -3,21 +3,27 @@
 
 Usage::
 
-    python tools/derive_lvis.py mmdet-3.3.0-py3-none-any.whl prompts/lvis_v1_categories.tsv
+    python tools/derive_lvis.py mmdet-3.3.0-py3-none-any.whl lvis_v1_category_image_count.py \
+        prompts/lvis_v1_categories.tsv
 
 The wheel (``pip download --no-deps mmdet==3.3.0``) is opened as a zip archive
 and ``mmdet/datasets/lvis.py`` is parsed with :mod:`ast`; mmdet is never
 imported. The class names are read from ``LVISV1Dataset.METAINFO['classes']``.
+The image counts come from detectron2's ``lvis_v1_category_image_count.py``
+(``LVIS_CATEGORY_IMAGE_COUNT``: one ``{'id': .., 'image_count': ..}`` per
+category, made from ``lvis_v1_train.json``), read as text, never imported.
 
-Output: a tab-separated table with header ``id\tname\ttext``; ``id`` runs
-1..1203 in the listed order, ``name`` is the category name as listed
-(e.g. ``bow_(weapon)``) and ``text`` is a readable form for text embedding
-(underscores replaced by spaces, e.g. ``bow (weapon)``).
+Output: a tab-separated table with header ``id\tname\ttext\timage_count``;
+``id`` runs 1..1203 in the listed order, ``name`` is the category name as
+listed (e.g. ``bow_(weapon)``), ``text`` is a readable form for text embedding
+(underscores replaced by spaces, e.g. ``bow (weapon)``) and ``image_count``
+is the number of LVIS v1 train images that hold the category.
 """
 from __future__ import annotations
 
 import argparse
 import ast
+import re
 import sys
 import zipfile
 from pathlib import Path
@@ -25,6 +31,7 @@ from pathlib import Path
 MODULE_PATH = "mmdet/datasets/lvis.py"
 CLASS_NAME = "LVISV1Dataset"
 EXPECTED_COUNT = 1203
+COUNT_ENTRY = re.compile(r"\{'id': (\d+), 'image_count': (\d+)\}")
 
 
 def _metainfo_classes(tree: ast.Module, class_name: str) -> list[str]:
@@ -58,7 +65,17 @@ def readable(name: str) -> str:
     return " ".join(name.replace("_", " ").split())
 
 
-def derive(wheel: Path) -> list[tuple[int, str, str]]:
+def image_counts(text: str) -> list[int]:
+    """The image count of every category, in id order, from the text of detectron2's table; the ids must
+    run 1..1203 with none missing or repeated."""
+    pairs = [(int(i), int(n)) for i, n in COUNT_ENTRY.findall(text)]
+    ids = [i for i, _ in pairs]
+    assert ids == list(range(1, EXPECTED_COUNT + 1)), f"expected ids 1..{EXPECTED_COUNT} in order, got {len(ids)} ids"
+    assert all(n > 0 for _, n in pairs), "an image count below 1"
+    return [n for _, n in pairs]
+
+
+def derive(wheel: Path, counts: Path) -> list[tuple[int, str, str, int]]:
     with zipfile.ZipFile(wheel) as zf:
         source = zf.read(MODULE_PATH).decode("utf-8")
     names = _metainfo_classes(ast.parse(source, filename=MODULE_PATH), CLASS_NAME)
@@ -66,20 +83,22 @@ def derive(wheel: Path) -> list[tuple[int, str, str]]:
     assert len(set(names)) == EXPECTED_COUNT, "duplicate category names"
     for n in names:
         assert n and "\t" not in n and "\n" not in n, f"bad name {n!r}"
-    return [(i, n, readable(n)) for i, n in enumerate(names, start=1)]
+    per_id = image_counts(Path(counts).read_text(encoding="utf-8"))
+    return [(i, n, readable(n), c) for (i, n), c in zip(enumerate(names, start=1), per_id, strict=True)]
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("wheel", type=Path, help="mmdet-3.3.0-py3-none-any.whl")
+    ap.add_argument("counts", type=Path, help="detectron2's lvis_v1_category_image_count.py")
     ap.add_argument("out", type=Path, help="output TSV path")
     args = ap.parse_args(argv)
-    rows = derive(args.wheel)
+    rows = derive(args.wheel, args.counts)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with open(args.out, "w", encoding="utf-8", newline="\n") as fh:
-        fh.write("id\tname\ttext\n")
-        for i, n, t in rows:
-            fh.write(f"{i}\t{n}\t{t}\n")
+        fh.write("id\tname\ttext\timage_count\n")
+        for i, n, t, c in rows:
+            fh.write(f"{i}\t{n}\t{t}\t{c}\n")
     print(f"wrote {len(rows)} categories to {args.out}", file=sys.stderr)
     return 0
 

@@ -1,6 +1,7 @@
-"""The LVIS v1 vocabulary (``prompts/lvis_v1_categories.tsv``: id, name, text, tab-separated): the
-:class:`LvisCategory` type and :func:`load_lvis`, cached on the file's resolved path and mtime
-(:func:`file_sig`, which the catalog loader's cache uses too)."""
+"""The LVIS v1 vocabulary (``prompts/lvis_v1_categories.tsv``: id, name, text, image_count,
+tab-separated): the :class:`LvisCategory` type and :func:`load_lvis`, cached on the file's resolved path
+and mtime (:func:`file_sig`, which the catalog loader's cache uses too). Where the names and counts come
+from: ``prompts/ATTRIBUTION.md``."""
 from __future__ import annotations
 
 import functools
@@ -10,12 +11,15 @@ from pathlib import Path
 from domain.catalog.fields import CatalogError
 from domain.catalog.paths import DEFAULT_LVIS
 
+COLUMNS = ("id", "name", "text", "image_count")
+
 
 @dataclass(frozen=True)
 class LvisCategory:
-    id: int
-    name: str
-    text: str
+    id: int  # the LVIS v1 category id, 1..1203
+    name: str  # as LVIS spells it, e.g. "bow_(weapon)"
+    text: str  # readable, for text embedding: "bow (weapon)"
+    image_count: int  # LVIS v1 train images that hold the category (>= 1): the reference of the base/new rule
 
 
 def file_sig(path: Path) -> tuple[str, int]:
@@ -33,8 +37,8 @@ def load_lvis_cached(path: str, _mtime: int) -> tuple[LvisCategory, ...]:
         lines = p.read_text(encoding="utf-8").splitlines()
     except OSError as e:
         raise CatalogError(f"{p}: cannot read: {e}") from e
-    if not lines or lines[0].split("\t") != ["id", "name", "text"]:
-        raise CatalogError(f"{p}: line 1: expected header 'id\\tname\\ttext'")
+    if not lines or lines[0].split("\t") != list(COLUMNS):
+        raise CatalogError(f"{p}: line 1: expected header {'<TAB>'.join(COLUMNS)!r}")
     cats: list[LvisCategory] = []
     seen_ids: set[int] = set()
     seen_names: set[str] = set()
@@ -42,14 +46,15 @@ def load_lvis_cached(path: str, _mtime: int) -> tuple[LvisCategory, ...]:
         if not line.strip():
             continue
         cols = line.split("\t")
-        if len(cols) != 3 or not cols[0].isdigit() or not cols[1] or not cols[2]:
-            raise CatalogError(f"{p}: line {n}: expected 'id<TAB>name<TAB>text', got {line!r}")
-        cid, name, text = int(cols[0]), cols[1], cols[2]
+        if (len(cols) != len(COLUMNS) or not cols[0].isdigit() or not cols[1] or not cols[2]
+                or not cols[3].isdigit() or int(cols[3]) < 1):
+            raise CatalogError(f"{p}: line {n}: expected {'<TAB>'.join(COLUMNS)!r} (image_count >= 1), got {line!r}")
+        cid, name, text, image_count = int(cols[0]), cols[1], cols[2], int(cols[3])
         if cid in seen_ids or name in seen_names:
             raise CatalogError(f"{p}: line {n}: duplicate id or name ({cid}, {name!r})")
         seen_ids.add(cid)
         seen_names.add(name)
-        cats.append(LvisCategory(id=cid, name=name, text=text))
+        cats.append(LvisCategory(id=cid, name=name, text=text, image_count=image_count))
     return tuple(cats)
 
 

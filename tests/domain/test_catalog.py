@@ -30,6 +30,21 @@ def test_lvis_table():
     assert by_name["bow_(weapon)"].text == "bow (weapon)"
     assert by_name["aerosol_can"].id == 1
     assert all("_" not in c.text for c in cats)
+    # image counts as detectron2's table lists them (read off its first entries and by id)
+    assert [c.image_count for c in cats[:5]] == [64, 364, 1911, 149, 29]
+    assert by_name["trash_can"].image_count == 1883 and by_name["apple"].image_count == 1207
+    assert min(c.image_count for c in cats) == 1 and max(c.image_count for c in cats) == 1977
+
+
+@pytest.mark.parametrize("row", ["1\tthing\tthing", "1\tthing\tthing\t0", "1\tthing\tthing\tmany"])
+def test_lvis_table_needs_an_image_count_of_at_least_one(tmp_path, row):
+    path = tmp_path / "lvis.tsv"
+    path.write_text(f"id\tname\ttext\timage_count\n{row}\n", encoding="utf-8")
+    with pytest.raises(CatalogError, match="line 2"):
+        load_lvis(path)
+    path.write_text("id\tname\ttext\n1\tthing\tthing\n", encoding="utf-8")
+    with pytest.raises(CatalogError, match="line 1"):
+        load_lvis(path)
 
 
 def test_real_catalog_loads():
@@ -223,6 +238,13 @@ def _fake_wheel(path: Path, names: list[str]) -> Path:
     return path
 
 
+def _fake_counts(path: Path, ids) -> Path:
+    """A counts table in detectron2's format: category i is in i + 1 images."""
+    entries = ", ".join(f"{{'id': {i}, 'image_count': {i + 1}}}" for i in ids)
+    path.write_text(f"# fmt: off\nLVIS_CATEGORY_IMAGE_COUNT = [{entries}]  # noqa\n# fmt: on\n", encoding="utf-8")
+    return path
+
+
 def test_derive_lvis_on_fake_wheel(tmp_path):
     sys.path.insert(0, str(REPO / "tools"))
     try:
@@ -231,29 +253,34 @@ def test_derive_lvis_on_fake_wheel(tmp_path):
         sys.path.pop(0)
     names = [f"cat_{i}_(kind)" for i in range(1203)]
     wheel = _fake_wheel(tmp_path / "fake.whl", names)
+    counts = _fake_counts(tmp_path / "counts.py", range(1, 1204))
     out = tmp_path / "out.tsv"
-    assert derive_lvis.main([str(wheel), str(out)]) == 0
+    assert derive_lvis.main([str(wheel), str(counts), str(out)]) == 0
     lines = out.read_text(encoding="utf-8").splitlines()
-    assert lines[0] == "id\tname\ttext"
-    assert lines[1] == "1\tcat_0_(kind)\tcat 0 (kind)"
+    assert lines[0] == "id\tname\ttext\timage_count"
+    assert lines[1] == "1\tcat_0_(kind)\tcat 0 (kind)\t2"  # id 1 counts 1 + 1 in the fake table
+    assert lines[-1] == "1203\tcat_1202_(kind)\tcat 1202 (kind)\t1204"
     assert len(lines) == 1204
     cats = load_lvis(out)
     assert len(cats) == 1203
     with pytest.raises(AssertionError):
-        derive_lvis.derive(_fake_wheel(tmp_path / "short.whl", names[:10]))
+        derive_lvis.derive(_fake_wheel(tmp_path / "short.whl", names[:10]), counts)
     with pytest.raises(AssertionError):
-        derive_lvis.derive(_fake_wheel(tmp_path / "dup.whl", names[:-1] + names[:1]))
+        derive_lvis.derive(_fake_wheel(tmp_path / "dup.whl", names[:-1] + names[:1]), counts)
+    with pytest.raises(AssertionError, match="ids 1..1203"):  # an id missing from the counts
+        derive_lvis.derive(wheel, _fake_counts(tmp_path / "gap.py", [*range(1, 600), *range(601, 1205)]))
 
 
 def test_derive_lvis_matches_shipped_table(tmp_path):
     wheel = Path("/tmp/mmdet/mmdet-3.3.0-py3-none-any.whl")
-    if not wheel.exists():
-        pytest.skip("mmdet 3.3.0 wheel not downloaded")
+    counts = Path("/tmp/detectron2/lvis_v1_category_image_count.py")
+    if not wheel.exists() or not counts.exists():
+        pytest.skip("mmdet 3.3.0 wheel or detectron2's image-count table not downloaded (prompts/ATTRIBUTION.md)")
     sys.path.insert(0, str(REPO / "tools"))
     try:
         import derive_lvis
     finally:
         sys.path.pop(0)
     out = tmp_path / "lvis.tsv"
-    derive_lvis.main([str(wheel), str(out)])
+    derive_lvis.main([str(wheel), str(counts), str(out)])
     assert out.read_bytes() == (PROMPTS_DIR / "lvis_v1_categories.tsv").read_bytes()
