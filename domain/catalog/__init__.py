@@ -11,7 +11,9 @@ Only PyYAML and the standard library are used. One idea a module:
 * :mod:`domain.catalog.objects`: ``catalog.yaml``, :class:`CatalogObject`, :class:`Part` and the
   colour rules the renderer follows;
 * :mod:`domain.catalog.lvis`: the LVIS table, :class:`LvisCategory` and :func:`load_lvis`;
-* :mod:`domain.catalog.loader`: :class:`Catalog` and :func:`load_catalog`, which joins the three.
+* :mod:`domain.catalog.loader`: :class:`Catalog` and :func:`load_catalog`, which joins the three;
+* :mod:`domain.catalog.sides`: the base/new rule (:func:`catalog_sides`): a category's side from the
+  catalog, a base fraction and LVIS's own train image counts, the same for every run.
 
 This package re-exports the names the rest of the project imports.
 """
@@ -24,6 +26,7 @@ from domain.catalog.materials import MATERIAL_TEXTURES, SURFACE_TEXTURES, Materi
 from domain.catalog.objects import CatalogObject, Part
 from domain.catalog.paths import PROMPTS_DIR
 from domain.catalog.shapes import SHAPE_TYPES, Shape
+from domain.catalog.sides import DEFAULT_BASE_FRACTION, Sides, catalog_sides, category_sides
 
 __all__ = [
     "PROMPTS_DIR",
@@ -40,4 +43,8 @@ __all__ = [
     "Catalog",
     "load_catalog",
     "load_lvis",
+    "DEFAULT_BASE_FRACTION",
+    "Sides",
+    "catalog_sides",
+    "category_sides",
 ]
