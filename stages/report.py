@@ -355,7 +355,8 @@ def build_metrics(data_dir: Path, figures: list[ChunkFigures] | None = None) -> 
     language = LanguageCounts()
     for f in figures:
         language.merge(f.language)
-    cats = json.loads((data_dir / "split" / "categories.json").read_text())["categories"]
+    # the categories of this run's objects (categories.json also lists the catalog's unseen ones, objects 0)
+    cats = [c for c in json.loads((data_dir / "split" / "categories.json").read_text())["categories"] if c["objects"]]
     from pipeline.runner import sink_record
 
     shard_record = sink_record(data_dir, "shard")

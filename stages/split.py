@@ -5,8 +5,12 @@ maps to the LVIS category whose name embedding (MiniLM, cosine) is nearest, if t
 ``split.match_threshold``; otherwise the object is rejected (item reject ``lvis_unmatched``) and left out
 of the shards.
 
-Split: count objects per category over the whole dataset; rank categories by count (ties by name); the
-first ``round(base_fraction * n)`` are **base**, the rest **new**.
+Split: a category's side is fixed before generation by the rule of :mod:`domain.catalog.sides`: the
+paper's 70/30 by frequency, with LVIS v1's own train image counts as the frequencies (not this run's), cut
+at the catalog's ``round_half_up(base_fraction * n)``-th category. So every run, seed and backend puts a
+category on the same side, and a free-text name goes to the side of the LVIS category it maps to. The
+stage still counts this run's objects per category and, for information only, reports how a ranking by
+those counts would have split (``run_rank``, ``run_side`` in ``categories.json``, and how many disagree).
 
 Leakage rule: an image belongs to exactly one split. It is ``base`` iff every one of its (matched)
 objects is of a base category; an image with any new-category object is ``new``. So no new-category
@@ -25,18 +29,19 @@ from pathlib import Path
 import numpy as np
 
 import schemas
-from domain.catalog import load_catalog, load_lvis
+from domain.catalog import DEFAULT_BASE_FRACTION, Sides, catalog_sides, load_catalog, load_lvis
 from pipeline.config import require
 from pipeline.chunk import ChunkContext, Reject, WorkerState
 from pipeline.stage import WholeContext, WholeInputStage
 from pipeline.store import ChunkStore, write_json
 
 COUNT_CHUNKS = 16  # input chunks per counting task
+IMAGE_RULE = "an image is base iff all its objects are of base categories; any new-category object makes it new"
 
 
 @dataclass(frozen=True)
 class SplitConfig:
-    base_fraction: float = 0.7
+    base_fraction: float = DEFAULT_BASE_FRACTION  # of the catalog's categories (domain/catalog/sides.py)
     match_threshold: float = 0.6  # min cosine between a free-text name and an LVIS name
     model: str | None = None  # local encoder path for free-text names; null = packaged MiniLM
 
@@ -45,12 +50,42 @@ class SplitConfig:
         require(-1.0 <= self.match_threshold <= 1.0, "match_threshold", "must be in [-1, 1]")
 
 
-def assign_sides(counts: Mapping[str, int], base_fraction: float) -> dict[str, str]:
-    """Category -> "base" | "new": the ``round(base_fraction * n)`` most frequent categories are base
-    (ranked by count descending, ties by name ascending; .5 rounds up)."""
+def run_frequency_sides(counts: Mapping[str, int], base_fraction: float) -> dict[str, tuple[int, str]]:
+    """For information only, not the split: category -> (rank, "base" | "new") by this run's own object
+    counts, the ``round_half_up(base_fraction * n)`` most frequent of the ``n`` counted categories base
+    (ranked by count descending, ties by name ascending)."""
     ranked = sorted(counts, key=lambda c: (-counts[c], c))
     n_base = math.floor(base_fraction * len(ranked) + 0.5)
-    return {c: ("base" if r < n_base else "new") for r, c in enumerate(ranked)}
+    return {c: (r, "base" if r < n_base else "new") for r, c in enumerate(ranked)}
+
+
+def category_table(sides: Sides, counts: Mapping[str, int]) -> dict:
+    """``categories.json``: what made the split (:meth:`Sides.describe`), the image rule, how this run's
+    own frequencies would have split, and one entry for every catalog category and every other category
+    with objects in this run, in the rule's order."""
+    run = run_frequency_sides(counts, sides.base_fraction)
+    catalog = {c.name for c in sides.catalog}
+    listed = sorted(catalog | {c for c, n in counts.items() if n > 0}, key=lambda c: sides.ranks[c])
+    entries = []
+    for name in listed:
+        c = sides.order[sides.ranks[name]]
+        run_rank, run_side = run.get(name, (None, None))
+        entries.append({"category_id": c.id, "category": name, "image_count": c.image_count,
+                        "lvis_rank": sides.ranks[name], "catalog": name in catalog, "side": sides.side(name),
+                        "objects": counts.get(name, 0), "run_rank": run_rank, "run_side": run_side})
+    disagree = [e["category"] for e in entries if e["run_side"] is not None and e["run_side"] != e["side"]]
+    return {
+        **sides.describe(),
+        "image_rule": IMAGE_RULE,
+        "run_frequency": {
+            "note": "for information only: the sides a ranking by this run's own object counts would give "
+                    "(the paper's rule on this run), not the split",
+            "categories": len(run),
+            "disagree": len(disagree),
+            "disagreeing": disagree,
+        },
+        "categories": entries,
+    }
 
 
 def sample_split(sides: Iterable[str]) -> str:
@@ -125,9 +160,10 @@ class CountTask:
 
 
 class SplitStage(WholeInputStage):
-    """Whole-input: the sides come from the category counts over every chunk. ``prepare`` counts them as
-    tasks of ``COUNT_CHUNKS`` chunks (each reads the ids and objects of its samples: linear in N), keeping
-    a count per category (memory O(categories)); the chunks are then computed on the executor too."""
+    """Whole-input for its report: the sides are the rule's (:func:`catalog_sides`), and ``categories.json``
+    also holds this run's object counts per category over every chunk. ``prepare`` counts them as tasks of
+    ``COUNT_CHUNKS`` chunks (each reads the ids and objects of its samples: linear in N), keeping a count
+    per category (memory O(categories)); the chunks are then computed on the executor too."""
 
     name = "split"
     upstream = "filter"
@@ -151,7 +187,7 @@ class SplitStage(WholeInputStage):
         for result in ctx.map(tasks):
             counts.update(result["counts"])
         self.counts = counts
-        self.sides = assign_sides(counts, self.config.base_fraction)
+        self.sides = catalog_sides(self.config.base_fraction)  # the rule's, not the counts': fixed before any run
 
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
         for row in rows:
@@ -166,7 +202,7 @@ class SplitStage(WholeInputStage):
                     continue
                 cid, cname, how, score = m
                 objects.append({"object_index": i, "category_id": cid, "category": cname, "match": how,
-                                "match_score": score, "category_split": self.sides[cname]})
+                                "match_score": score, "category_split": self.sides.side(cname)})
             matched = [o["category_split"] for o in objects if o["category_split"] is not None]
             if not matched:
                 yield Reject(row["id"], "lvis_unmatched", "no object of the scene maps to an LVIS category")
@@ -174,19 +210,7 @@ class SplitStage(WholeInputStage):
             yield {"id": row["id"], "split": sample_split(matched), "objects": objects}
 
     def finalize(self, out_dir: Path) -> None:
-        ranked = sorted(self.counts, key=lambda c: (-self.counts[c], c))
-        by_name = {c.name: c for c in load_lvis()}
-        write_json(
-            {
-                "base_fraction": self.config.base_fraction,
-                "rule": "an image is base iff all its objects are of base categories; any new-category object makes it new",
-                "categories": [
-                    {"rank": r, "category_id": by_name[c].id, "category": c, "objects": self.counts[c], "side": self.sides[c]}
-                    for r, c in enumerate(ranked)
-                ],
-            },
-            out_dir / "categories.json",
-        )
+        write_json(category_table(self.sides, self.counts), out_dir / "categories.json")
 
 
 STAGE = SplitStage

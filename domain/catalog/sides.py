@@ -18,9 +18,8 @@ The split stage and the template scenes backend both call :func:`catalog_sides`.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from types import MappingProxyType
 from typing import Any
 
 from domain.catalog.loader import Catalog, load_catalog
@@ -54,7 +53,7 @@ class Sides:
     catalog: tuple[LvisCategory, ...]
     n_catalog_base: int
     n_base: int
-    ranks: Mapping[str, int] = field(repr=False, compare=False)  # name -> place in ``order``
+    ranks: dict[str, int] = field(repr=False, compare=False)  # name -> place in ``order`` (read only)
 
     @property
     def cut(self) -> LvisCategory | None:
@@ -99,7 +98,7 @@ def category_sides(catalog_categories: Iterable[str], lvis: Sequence[LvisCategor
     catalog = tuple(sorted((order[rank[n]] for n in names), key=lambda c: rank[c.name]))
     n_catalog_base = round_half_up(base_fraction * len(catalog))
     n_base = rank[catalog[n_catalog_base - 1].name] + 1 if n_catalog_base else 0
-    return Sides(base_fraction, order, catalog, n_catalog_base, n_base, MappingProxyType(rank))
+    return Sides(base_fraction, order, catalog, n_catalog_base, n_base, rank)
 
 
 def catalog_sides(base_fraction: float = DEFAULT_BASE_FRACTION, catalog: Catalog | None = None,
