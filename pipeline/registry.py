@@ -1,6 +1,7 @@
 """Name-keyed backend registries with lazy imports.
 
-A registry maps a backend name to a factory ``(config) -> backend``. Factories import their heavy
+A registry maps a backend name to a factory ``(config) -> backend`` (a stage may pass its factories more
+than its config: they then all take the same extra arguments). Factories import their heavy
 dependencies inside, so importing a stage never imports torch or diffusers; a missing dependency fails
 when the backend is built (at stage start), not halfway through a run.
 """
@@ -38,6 +39,8 @@ class Registry:
                 f"{self.stage}: unknown backend '{name}' (available: {', '.join(self.names()) or 'none'})"
             )
 
-    def create(self, name: str, config: Any) -> Any:
+    def create(self, name: str, config: Any, *context: Any) -> Any:
+        """The backend ``name`` built from the stage's config (and whatever else the stage's factories all
+        take, in ``context``: the scenes stage passes the split section)."""
         self.check(name)
-        return self._factories[name](config)
+        return self._factories[name](config, *context)

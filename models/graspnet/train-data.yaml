@@ -11,11 +11,9 @@ scenes:
   min_objects: 2
   max_objects: 5
   extra_part_instruction: 0.5
-  balance:              # template only: a category partition fixed before generation (see BalanceParams)
+  balance:              # template only: base scenes hold base categories only (sides: split.base_fraction's rule)
     enabled: true
-    new_categories: 0.3 # = 1 - split.base_fraction
     base_scenes: 0.7    # share of scenes drawn from base categories only
-    partition_seed: 0   # not the run seed: every run shares the partition
 
 dedup:
   threshold: 0.85       # drop a scene whose BERTScore F1 against an earlier kept one is above this
@@ -83,7 +81,7 @@ filter:
   max_jaw_overlap: 0.05 # share of a jaw footprint's area allowed on an object mask (rasterisation slack)
 
 split:
-  base_fraction: 0.7
+  base_fraction: 0.7    # of the catalog's categories, by LVIS v1 train image count, are base (domain/catalog/sides.py)
   match_threshold: 0.6
   model: null
 

@@ -44,24 +44,19 @@ BACKENDS = Registry("scenes")
 class BalanceParams:
     """How the ``template`` backend keeps base images plentiful without leaking new categories.
 
-    Before any scene is drawn, the catalog's LVIS categories are split once into a *new* set (a share
-    ``new_categories`` of them, picked by ``partition_seed``, not by the run seed, so every run shares the
-    partition) and a *base* set. A scene is a base scene with probability ``base_scenes``: all its objects
-    are of base categories. Otherwise it holds exactly one object of a new category among base ones. Base
-    categories then appear several times more often than new ones, so the split stage's frequency rule
-    (the ``split.base_fraction`` most frequent categories are base) recovers the partition, and with it
-    about ``base_scenes`` of the images are base. ``new_categories`` should equal ``1 - split.base_fraction``.
+    The catalog's categories are on the sides the base/new rule gives them (:mod:`domain.catalog.sides`:
+    LVIS v1 train image counts, ``split.base_fraction`` of the catalog's categories base), fixed before any
+    scene is drawn and the same in every run. A scene is a base scene with probability ``base_scenes``: all
+    its objects are of base categories. Otherwise it holds exactly one object of a new category among base
+    ones, so about ``base_scenes`` of the images are base (the split stage's image rule) and every new
+    category is seen in new images only.
     """
 
     enabled: bool = True
-    new_categories: float = 0.3
     base_scenes: float = 0.7
-    partition_seed: int = 0
 
     def __post_init__(self) -> None:
-        require(0.0 < self.new_categories < 1.0, "new_categories", f"must be in (0, 1), got {self.new_categories}")
         require(0.0 <= self.base_scenes <= 1.0, "base_scenes", f"must be in [0, 1], got {self.base_scenes}")
-        require(self.partition_seed >= 0, "partition_seed", f"must be >= 0, got {self.partition_seed}")
 
 
 @dataclass(frozen=True)
@@ -103,6 +98,7 @@ class ScenesStage(Stage):
     name = "scenes"
     model_backends = frozenset({"transformers"})  # Ray: actors that hold the LLM
     globals_read = ("seed", "chunk_size")
+    sections_read = ("split",)  # split.base_fraction: the sides the template backend balances by
     upstream = None
     config_cls = ScenesConfig
     schema = schemas.SCENES
@@ -127,7 +123,8 @@ class ScenesStage(Stage):
         return problems
 
     def setup(self) -> None:
-        self.backend = BACKENDS.create(self.config.backend, self.config)
+        # a stage built without its sections (a test) gets the split section's defaults
+        self.backend = BACKENDS.create(self.config.backend, self.config, self.sections.get("split"))
         if self.out_dir is not None and hasattr(self.backend, "keep_requests"):
             self.backend.keep_requests(self.out_dir / "requests")  # the openai backend's request cache
 
@@ -167,15 +164,18 @@ class ScenesStage(Stage):
             }
 
 
+# every factory takes the scenes config and the split section (None: its defaults); only the template
+# backend reads the latter (split.base_fraction)
 @BACKENDS.register("template")
-def _template(config: ScenesConfig):
+def _template(config: ScenesConfig, split=None):
+    from domain.catalog import DEFAULT_BASE_FRACTION
     from stages.scenes.template import TemplateBackend
 
-    return TemplateBackend.from_config(config)
+    return TemplateBackend.from_config(config, split.base_fraction if split is not None else DEFAULT_BASE_FRACTION)
 
 
 @BACKENDS.register("openai")
-def _openai(config: ScenesConfig):
+def _openai(config: ScenesConfig, split=None):
     from stages.scenes.llm import LLMScenes
     from stages.scenes.openai_chat import OpenAIChat
 
@@ -183,7 +183,7 @@ def _openai(config: ScenesConfig):
 
 
 @BACKENDS.register("transformers")
-def _transformers(config: ScenesConfig):
+def _transformers(config: ScenesConfig, split=None):
     from stages.scenes.hf_chat import TransformersChat
     from stages.scenes.llm import LLMScenes
 

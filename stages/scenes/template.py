@@ -1,8 +1,9 @@
 """The offline ``template`` scenes backend: seeded scenes from the object catalog and text templates.
 
 Every draw comes from the generator it is given (derived from run seed, sample id and stage), so a scene
-depends only on its id. Objects are drawn from one side of a fixed category partition (base scenes) or
-hold one new-category object among base ones (new scenes), see :class:`stages.scenes.BalanceParams`.
+depends only on its id. Objects are drawn from base categories only (base scenes) or hold one
+new-category object among base ones (new scenes), the sides being the base/new rule's
+(:mod:`domain.catalog.sides`), see :class:`stages.scenes.BalanceParams`.
 Objects in one scene are distinct catalog types with distinct names, so every instruction names one
 object unambiguously. The object-level instruction targets the object's first part (its most graspable
 one, as the catalog orders them); part-level instructions name their part.
@@ -31,7 +32,7 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
-from domain.catalog import PROMPTS_DIR, Catalog, CatalogObject, load_catalog
+from domain.catalog import DEFAULT_BASE_FRACTION, PROMPTS_DIR, Catalog, CatalogObject, catalog_sides, load_catalog
 
 DEFAULT_TEMPLATES = PROMPTS_DIR / "templates.yaml"
 
@@ -168,15 +169,6 @@ class Templates:
         return t
 
 
-def category_partition(catalog: Catalog, new_share: float, seed: int) -> frozenset[str]:
-    """The LVIS categories of the catalog set aside as *new*: ``n - floor((1 - new_share) * n + 0.5)`` of
-    the ``n`` categories (the split stage's rounding), drawn by ``seed`` alone (not the run seed)."""
-    cats = sorted({o.lvis for o in catalog.objects.values()})
-    n_new = len(cats) - int(np.floor((1.0 - new_share) * len(cats) + 0.5))
-    order = np.random.default_rng(seed).permutation(len(cats))
-    return frozenset(cats[int(i)] for i in order[:n_new])
-
-
 def _pick(rng: np.random.Generator, seq):
     return seq[int(rng.integers(len(seq)))]
 
@@ -195,7 +187,7 @@ class TemplateBackend:
     model = None
 
     def __init__(self, catalog: Catalog, templates: Templates, min_objects: int, max_objects: int,
-                 extra_part_instruction: float, balance=None):
+                 extra_part_instruction: float, balance=None, base_fraction: float = DEFAULT_BASE_FRACTION):
         self.catalog = catalog
         self.templates = templates
         self.keys = sorted(catalog.objects)
@@ -204,17 +196,18 @@ class TemplateBackend:
         self.balance = balance if balance is not None and balance.enabled else None
         self.new_categories: frozenset[str] = frozenset()
         if self.balance is not None:
-            self.new_categories = category_partition(catalog, self.balance.new_categories, self.balance.partition_seed)
+            self.new_categories = catalog_sides(base_fraction, catalog).new_catalog_categories  # the split's sides
             self.base_keys = [k for k in self.keys if catalog.objects[k].lvis not in self.new_categories]
             self.new_keys = [k for k in self.keys if catalog.objects[k].lvis in self.new_categories]
             # a new scene draws its new category first, then a type of it, so categories with several types
-            # are not drawn more often (the split stage ranks categories by frequency)
+            # are not drawn more often
             by_cat: dict[str, list[str]] = {}
             for k in self.new_keys:
                 by_cat.setdefault(catalog.objects[k].lvis, []).append(k)
             self.new_by_category = [by_cat[c] for c in sorted(by_cat)]
             if max_objects > len(self.base_keys) or not self.new_keys:
-                raise ValueError(f"scenes.balance: {len(self.base_keys)} base / {len(self.new_keys)} new catalog objects "
+                raise ValueError(f"scenes.balance, split.base_fraction={base_fraction}: {len(self.base_keys)} base / "
+                                 f"{len(self.new_keys)} new catalog objects "
                                  f"cannot fill scenes of up to {max_objects} objects")
         self.min_objects = min_objects
         self.max_objects = max_objects
@@ -225,11 +218,12 @@ class TemplateBackend:
         self._object_names = {n for o in catalog.objects.values() for n in (o.name, o.plural)}
 
     @classmethod
-    def from_config(cls, config) -> "TemplateBackend":
+    def from_config(cls, config, base_fraction: float = DEFAULT_BASE_FRACTION) -> "TemplateBackend":
+        """The backend of a scenes config; ``base_fraction`` is ``split.base_fraction`` (the sides it balances by)."""
         catalog = load_catalog()  # the catalog in prompts/, which render and split read as well
         templates = Templates.load(DEFAULT_TEMPLATES)
         return cls(catalog, templates, config.min_objects, config.max_objects, config.extra_part_instruction,
-                   config.balance)
+                   config.balance, base_fraction)
 
     # -------------------------------------------------------------------------------------------------
     @staticmethod

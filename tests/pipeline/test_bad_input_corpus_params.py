@@ -194,6 +194,12 @@ CASES = [
     kind(params_case({"filter": {"max_jaw_overlap": 1.0}}, "filter.max_jaw_overlap: must be in [0, 1), got 1.0"),
          "params-filter-out-of-range"),
     kind(params_case({"split": {"base_frac": 0.5}}, "split.base_frac: unknown key"), "params-split-unknown-key"),
+    # the template's partition is the split rule's now (domain/catalog/sides.py): an old params file that still
+    # draws it by seed, or sets its share apart from split.base_fraction, fails naming the key
+    kind(params_case({"scenes": {"balance": {"partition_seed": 0}}}, "scenes.balance.partition_seed: unknown key"),
+         "params-scenes-removed-partition-seed"),
+    kind(params_case({"scenes": {"balance": {"new_categories": 0.3}}}, "scenes.balance.new_categories: unknown key"),
+         "params-scenes-removed-new-categories"),
     kind(params_case({"split": {"base_fraction": 1.0}}, "split.base_fraction: must be in (0, 1), got 1.0"),
          "params-split-out-of-range"),
     kind(params_case({"shard": {"max_row": 3}}, "shard.max_row: unknown key"), "params-shard-unknown-key"),

@@ -89,7 +89,7 @@ class _Flaky:
 
     name, model = "flaky", "fake-llm-1"
 
-    def __init__(self, config):
+    def __init__(self, config, split=None):  # a scenes factory takes the split section too
         self.real = TemplateBackend.from_config(config)
 
     def generate(self, index, rng):
@@ -111,34 +111,43 @@ def test_bad_backend_output_becomes_rejects_not_crashes(tmp_path):
     assert (s.n_in, s.n_out, s.n_rejected) == (15, 8, 7)
 
 
-def test_split_balance_partition_gives_mostly_base_images_without_leaks(backend):
-    """A seeded run of 2000 template scenes: the frequency rule recovers the fixed partition, at least 60%
-    of the images are base, and no image mixes in a second new-category object. (With about 170 LVIS
-    categories a run needs some 2000 scenes before every new category is seen and every base category is
-    clearly more frequent than any new one; 300 scenes leave new categories unseen.)"""
+def test_balance_draws_by_the_split_rule_and_gives_mostly_base_images_without_leaks(backend):
+    """A seeded run of 1000 template scenes. The backend's new categories are the base/new rule's
+    (domain/catalog/sides.py), not a partition drawn by a seed that the split stage had to recover from the
+    run's frequencies (which it did only statistically: on the default 300-scene run 13 trained-on
+    categories landed on new and 4 held-out ones on base). No image mixes in a second new-category object,
+    and about base_scenes = 0.7 of the images are base under the split's image rule."""
     from collections import Counter
 
+    from domain.catalog import catalog_sides
     from pipeline.ids import rng_for, sample_id
-    from stages.scenes.template import category_partition
-    from stages.split import assign_sides, sample_split
+    from stages.split import sample_split
 
     catalog = load_catalog()
-    new = category_partition(catalog, 0.3, 0)
-    cats = sorted({o.lvis for o in catalog.objects.values()})
-    assert len(new) == len(cats) - int(np.floor(0.7 * len(cats) + 0.5))  # the split stage's rounding
-    assert category_partition(catalog, 0.3, 0) == new != category_partition(catalog, 0.3, 1)
+    sides = catalog_sides(0.7)
+    assert backend.new_categories == sides.new_catalog_categories
+    assert len(backend.new_categories) == 52 and {"flashlight", "wrench", "pliers"} <= backend.new_categories
+    assert not {"knife", "apple", "eggbeater"} & backend.new_categories
     seed = 11
-    n = 2000
+    n = 1000
     scenes = [backend.generate(i, rng_for(seed, sample_id(seed, i), "scenes")) for i in range(n)]
     lvis = [[catalog.objects[o["key"]].lvis for o in s["objects"]] for s in scenes]
-    assert all(sum(c in new for c in cs) <= 1 for cs in lvis)
-    counts = Counter(c for cs in lvis for c in cs)
-    sides = assign_sides(counts, 0.7)
-    assert set(counts) == set(cats)
-    assert {c for c, side in sides.items() if side == "new"} == new
-    splits = Counter(sample_split(sides[c] for c in cs) for cs in lvis)
-    assert splits["base"] / n >= 0.6
-    assert abs(splits["base"] / n - 0.7) < 0.04  # base_scenes = 0.7, binomial sd 0.010
+    assert all(sum(c in backend.new_categories for c in cs) <= 1 for cs in lvis)
+    splits = Counter(sample_split(sides.side(c) for c in cs) for cs in lvis)
+    assert abs(splits["base"] / n - 0.7) < 0.05  # base_scenes = 0.7, binomial sd 0.015
+
+
+def test_the_stage_balances_by_the_split_sections_base_fraction():
+    """scenes reads split.base_fraction (sections_read): 0.6 of 172 catalog categories -> 103 base, 69 new."""
+    from domain.catalog import catalog_sides
+    from pipeline.runner import make_stage
+    from stages import get_stage
+
+    stage = make_stage(get_stage("scenes"), {"split": {"base_fraction": 0.6}})
+    stage.ensure_setup()
+    assert len(stage.backend.new_categories) == 69
+    assert stage.backend.new_categories == catalog_sides(0.6).new_catalog_categories
+    assert make_stage(get_stage("scenes"), {}).sections["split"].base_fraction == 0.7  # the section's default
 
 
 def test_balance_off_draws_from_the_whole_catalog():

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 import yaml
 
-from domain.catalog import PROMPTS_DIR, load_catalog
+from domain.catalog import PROMPTS_DIR, catalog_sides, load_catalog
 from pipeline.ids import rng_for, sample_id
 from stages.scenes import MAX_OBJECTS, BalanceParams, ScenesConfig, validate_scene
-from stages.scenes.template import TemplateBackend, article, category_partition
+from stages.scenes.template import TemplateBackend, article
 
 N_SCENES = 2500
 TEMPLATES = yaml.safe_load((PROMPTS_DIR / "templates.yaml").read_text())
@@ -277,9 +277,8 @@ def test_same_index_and_seed_give_the_same_scene():
 
 def test_balance_new_scenes_hold_exactly_one_new_object(catalog):
     backend = TemplateBackend.from_config(ScenesConfig())
-    new = category_partition(catalog, 0.3, 0)
-    cats = sorted({o.lvis for o in catalog.objects.values()})
-    assert len(new) == len(cats) - int(np.floor(0.7 * len(cats) + 0.5))
+    new = catalog_sides(0.7).new_catalog_categories  # the split rule's new side: 172 - 120 categories
+    assert len(new) == 52
     assert backend.new_categories == new
     per_scene, seen_new = [], Counter()
     for i in range(3000):
@@ -301,7 +300,7 @@ def test_balance_new_scenes_hold_exactly_one_new_object(catalog):
 def test_balance_off_mixes_categories():
     b = TemplateBackend.from_config(ScenesConfig(balance=BalanceParams(enabled=False)))
     cats = load_catalog()
-    new = category_partition(cats, 0.3, 0)
+    new = catalog_sides(0.7).new_catalog_categories
     mixed = 0
     for i in range(300):
         lv = [cats.objects[o["key"]].lvis for o in b.generate(i, np.random.default_rng(i))["objects"]]
