@@ -3,11 +3,13 @@ the Hugging Face hub expects (``load_dataset(root)`` reads the splits from ``<ro
 ``configs``; ``load_dataset("parquet", data_dir=root)`` from the file names).
 
 Every reader of shards (export, evaluate, train-grasp, preview) goes through :func:`shard_files`, which
-checks each file's schema version (``schemas.check_version``).
+checks each file's schema version (``schemas.check_version``). :func:`split_info` reads what made a
+shard's base/new split from its metadata.
 """
 
 from __future__ import annotations
 
+import json
 import re
 from collections.abc import Iterable, Iterator
 from pathlib import Path
@@ -26,6 +28,14 @@ def file_version(path: Path) -> int:
     meta = pq.read_schema(path).metadata or {}
     raw = meta.get(schemas.VERSION_KEY)
     return schemas.check_version(int(raw) if raw is not None else None, f"shard {path}")
+
+
+def split_info(path: Path) -> dict | None:
+    """What made the base/new split of a shard file (``schemas.SPLIT_KEY``): ``rule``, ``reference``,
+    ``base_fraction``, ``cut``, ``image_rule``, ``sides`` (``base``/``new``: category names), ...; None for a
+    file written before the shards carried it."""
+    raw = (pq.read_schema(path).metadata or {}).get(schemas.SPLIT_KEY)
+    return None if raw is None else json.loads(raw)
 
 
 def shard_files(root: Path, splits: Iterable[str] = SPLITS) -> list[Path]:

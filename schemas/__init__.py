@@ -23,6 +23,10 @@ import pyarrow as pa
 #   2: versions written; shards under ``shards/data/`` (the Hugging Face hub layout). Rows as in 1.
 SCHEMA_VERSION = 2
 VERSION_KEY = b"graspgen.schema_version"
+# What made the base/new split, in every shard's Parquet metadata: JSON with the rule, its reference (LVIS v1
+# train image counts), base_fraction, the cut, the image rule and the sides of the categories listed in
+# data/split/categories.json (written by stages/shard.py, read by dataset.shards.split_info).
+SPLIT_KEY = b"graspgen.split"
 
 
 class SchemaVersionError(ValueError):

@@ -186,6 +186,20 @@ def hf_metadata() -> dict[bytes, bytes]:
             schemas.VERSION_KEY: str(schemas.SCHEMA_VERSION).encode()}
 
 
+def split_metadata(table: dict) -> dict[bytes, bytes]:
+    """The shards' ``graspgen.split`` metadata from the split stage's ``categories.json``: what made the split
+    (rule, reference, base_fraction, cut, image rule; the same in every run of this catalog and base_fraction)
+    and the side of every category listed there (the catalog's and any other of this run's objects)."""
+    keep = ("rule", "reference", "base_fraction", "cut", "catalog_categories", "lvis_categories", "image_rule")
+    info = {k: table[k] for k in keep}
+    info["sides"] = {s: [c["category"] for c in table["categories"] if c["side"] == s] for s in SPLITS}
+    return {schemas.SPLIT_KEY: json.dumps(info, sort_keys=True).encode()}
+
+
+def read_categories(data_dir: Path) -> dict:
+    return json.loads((Path(data_dir) / "split" / "categories.json").read_text())
+
+
 INDEX = pa.schema([("id", pa.string()), ("split", pa.string()), ("bytes", pa.int64())])  # one shipped sample
 
 
@@ -340,9 +354,10 @@ class ShardStage(SinkStage):
             if p.name.startswith(".") and ".tmp-" in p.name:
                 p.unlink()
         ledger = ChunkStore(ctx.ledger)
+        version, metadata = pipeline_version(), {**hf_metadata(), **split_metadata(read_categories(ctx.data_dir))}
         base = fingerprint({"chunks": [ledger.manifest(k)["fingerprint"] for k in ledger.chunks()],
-                            "config": self.identity(), "out": str(ctx.out)})
-        version, metadata = pipeline_version(), hf_metadata()
+                            "config": self.identity(), "out": str(ctx.out),
+                            "split": metadata[schemas.SPLIT_KEY].decode()})
         index = self._index(ctx.ledger)
         size = {r["id"]: r["bytes"] for _, rows in index for r in rows}
         tasks = []
@@ -382,9 +397,9 @@ class ShardStage(SinkStage):
             n_in += len(seen)
             d = dedup.read(k, ["id", "backend"])
             scene_backends |= {b for i, b in zip(d.column("id").to_pylist(), d.column("backend").to_pylist()) if i in seen}
-        categories = json.loads((ctx.data_dir / "split" / "categories.json").read_text())["categories"]
         ordered = [f for s in SPLITS for f in files if Path(f).name.startswith(f"{s}-")]
-        write_card(out / "README.md", counts, ordered, self.config, self.run.seed, categories, sorted(scene_backends))
+        write_card(out / "README.md", counts, ordered, self.config, self.run.seed, read_categories(ctx.data_dir),
+                   sorted(scene_backends))
         return {"files": files + ["README.md"], "counts": counts, "n_in": n_in, "n_out": sum(counts.values())}
 
 
@@ -395,8 +410,10 @@ def _shard_field_docs() -> str:
 
 
 def write_card(path: Path, counts: dict[str, int], files: list[str], config: ShardConfig, seed: int,
-               categories: list[dict], scene_backends: list[str] = ()) -> None:
-    """The dataset card: YAML ``configs`` block, counts, how each field decodes, provenance, licence."""
+               split: dict, scene_backends: list[str] = ()) -> None:
+    """The dataset card: YAML ``configs`` block, counts, the split's rule and sides (``split``: the split
+    stage's ``categories.json``), how each field decodes, provenance, licence."""
+    categories = split["categories"]
     data_files = "\n".join(f"  - split: {s}\n    path: \"{DATA_DIR}/{s}-*.parquet\"" for s in SPLITS if counts.get(s))
     lines = [
         "---",
@@ -423,29 +440,39 @@ def write_card(path: Path, counts: dict[str, int], files: list[str], config: Sha
         lines.append(f"| {s} | {counts.get(s, 0)} | {', '.join(fs) or '-'} |")
     lines += [
         "",
-        "Base categories are the 70% most frequent LVIS categories among this dataset's objects, new the",
-        "rest. An image is `base` iff all its objects are of base categories; any new-category object makes",
-        "it `new`, so no new-category object appears in a base image and no image is in both splits.",
+        "Base and new are properties of the LVIS v1 category, fixed before generation and the same for every",
+        f"run, seed and scene backend. The rule: {split['rule']}. The reference: {split['reference']} (how many",
+        "images of LVIS v1's train annotations hold each category; `prompts/lvis_v1_categories.tsv` in the",
+        f"repository). With base_fraction {split['base_fraction']}, {_sides_sentence(split)} Every shard's",
+        "Parquet metadata says the same under `graspgen.split` (JSON: rule, reference, base_fraction, cut, sides).",
+        "A free-text object (an LLM's) maps to an LVIS category and so to that category's side.",
+        "",
+        "An image is `base` iff all its objects are of base categories; any new-category object makes it",
+        "`new`, so no new-category object appears in a base image and no image is in both splits.",
         "",
     ]
     total = sum(counts.values())
     if "template" in scene_backends:
         lines += [
-            "Template scenes are drawn from a category partition fixed before generation (`scenes.balance`,",
-            "independent of the run seed): a share of the scenes holds only objects of base-side categories,",
-            "the others exactly one object of a new-side category among base ones. Base categories are then",
-            "several times as frequent as new ones, so the frequency rule above recovers the partition and",
-            "base images stay plentiful; free-text scenes follow the frequency rule alone.",
+            "Template scenes keep base images plentiful: a share of the scenes (`scenes.balance.base_scenes`)",
+            "holds only objects of base categories, the others exactly one object of a new category among base",
+            "ones.",
             "",
         ]
+    run = split["run_frequency"]
     lines += [
+        "For information: ranked by this dataset's own object counts instead (the paper's rule on this run),",
+        f"{run['disagree']} of the {run['categories']} categories with objects here would be on the other side.",
+        "",
         f"Shares of images: base {counts.get('base', 0) / max(1, total):.1%}, new {counts.get('new', 0) / max(1, total):.1%}.",
+        "",
+        "Categories with objects in this dataset:",
         "",
         "| side | categories (LVIS v1 name: objects) |",
         "|---|---|",
     ]
     for side in SPLITS:
-        cats = [f"{c['category']}: {c['objects']}" for c in categories if c["side"] == side]
+        cats = [f"{c['category']}: {c['objects']}" for c in categories if c["side"] == side and c["objects"]]
         lines.append(f"| {side} ({len(cats)}) | {', '.join(cats) or '-'} |")
     lines += [
         "",
@@ -481,13 +508,21 @@ def write_card(path: Path, counts: dict[str, int], files: list[str], config: Sha
         "",
         "## Licence",
         "",
-        f"Data: {config.license}. LVIS category names: LVIS v1 (CC BY 4.0), via the mmdet 3.3.0 package",
-        "(Apache-2.0); see `prompts/ATTRIBUTION.md` in the repository.",
+        f"Data: {config.license}. LVIS category names and train image counts: LVIS v1 (CC BY 4.0), via the",
+        "mmdet 3.3.0 package and detectron2 (both Apache-2.0); see `prompts/ATTRIBUTION.md` in the repository.",
         "",
     ]
     tmp = path.with_name(f".{path.name}.tmp")
     tmp.write_text("\n".join(lines))
     os.replace(tmp, path)
+
+
+def _sides_sentence(split: dict) -> str:
+    cut, n = split["cut"], split["catalog_categories"]
+    where = ("no catalog category is base." if cut is None else
+             f"the cut is `{cut['category']}` ({cut['image_count']} train images): every LVIS category before it in "
+             "that order is base, every one after it new.")
+    return f"{n['base']} of the catalog's {n['base'] + n['new']} categories are base and {n['new']} new; {where}"
 
 
 STAGE = ShardStage

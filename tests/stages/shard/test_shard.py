@@ -121,3 +121,73 @@ def test_features_made_from_another_schema_are_derived_again(tmp_path, monkeypat
     assert shard_mod.hf_metadata() == good
     other = pa.schema([("id", pa.int8())])
     assert shard_mod.schema_digest(other) != shard_mod.schema_digest()
+
+
+def _split_table():
+    """A made-up categories.json: knife base, whisk new, cup base with no objects in the run, mug base and
+    outside the catalog (an LLM's free-text object)."""
+    return {"rule": "the rule", "reference": "LVIS v1 train image counts", "base_fraction": 0.5,
+            "cut": {"category_id": 2, "category": "cup", "image_count": 60},
+            "catalog_categories": {"base": 2, "new": 1}, "lvis_categories": {"base": 3, "new": 2},
+            "image_rule": "an image is base iff all its objects are of base categories",
+            "run_frequency": {"note": "", "categories": 3, "disagree": 2, "disagreeing": ["mug", "knife"]},
+            "categories": [
+                {"category": "mug", "side": "base", "objects": 1, "catalog": False},
+                {"category": "knife", "side": "base", "objects": 4, "catalog": True},
+                {"category": "cup", "side": "base", "objects": 0, "catalog": True},
+                {"category": "whisk", "side": "new", "objects": 2, "catalog": True}]}
+
+
+def test_split_metadata_and_card_name_the_rule_reference_cut_and_sides(tmp_path):
+    from stages.shard import split_metadata, write_card
+
+    meta = split_metadata(_split_table())
+    info = json.loads(meta[schemas.SPLIT_KEY])
+    assert info == {"rule": "the rule", "reference": "LVIS v1 train image counts", "base_fraction": 0.5,
+                    "cut": {"category_id": 2, "category": "cup", "image_count": 60},
+                    "catalog_categories": {"base": 2, "new": 1}, "lvis_categories": {"base": 3, "new": 2},
+                    "image_rule": "an image is base iff all its objects are of base categories",
+                    "sides": {"base": ["mug", "knife", "cup"], "new": ["whisk"]}}
+    assert split_metadata(_split_table()) == meta  # the same bytes
+    write_card(tmp_path / "README.md", {"base": 3, "new": 1}, ["data/base-00000-of-00001.parquet"], ShardConfig(),
+               1, _split_table(), ["template"])
+    card = (tmp_path / "README.md").read_text()
+    assert "The rule: the rule. The reference: LVIS v1 train image counts" in card
+    assert "2 of the catalog's 3 categories are base and 1 new; the cut is `cup` (60 train images)" in card
+    assert "`graspgen.split`" in card
+    assert "2 of the 3 categories with objects here would be on the other side" in card
+    assert "| base (2) | mug: 1, knife: 4 |" in card and "| new (1) | whisk: 2 |" in card  # cup: no objects
+
+
+def test_every_shard_carries_the_split_rule_of_its_run(tmp_path):
+    """A tiny run: every shard file's graspgen.split is the split stage's, the shipped rows' sides are the rule's,
+    and the card names the rule, reference and cut of the shipped catalog (120 of 172 base, cut eggbeater)."""
+    import pyarrow.parquet as pq
+
+    from dataset.shards import shard_files, split_info
+    from domain.catalog import catalog_sides
+    from pipeline.cli import main
+
+    params = tmp_path / "params.yaml"
+    params.write_text("seed: 4\nchunk_size: 4\nscenes: {num_scenes: 8}\nrender: {width: 96, height: 96}\n"
+                      f"shard: {{out_dir: {tmp_path / 'shards'}, max_rows: 3}}\ngrasp: {{backend: antipodal}}\n")
+    for stage in ("scenes", "dedup", "render", "ground", "grasp", "filter", "split", "shard"):
+        assert main(["--params", str(params), "run", stage, "--data", str(tmp_path / "data"), "--no-progress"]) == 0
+    files = shard_files(tmp_path / "shards")
+    assert len(files) >= 2
+    infos = [split_info(f) for f in files]
+    assert all(i == infos[0] for i in infos)
+    info = infos[0]
+    assert info["reference"] == "LVIS v1 train image counts" and info["base_fraction"] == 0.7
+    assert info["cut"] == {"category_id": 418, "category": "eggbeater", "image_count": 39}
+    assert info["catalog_categories"] == {"base": 120, "new": 52}
+    assert len(info["sides"]["base"]) + len(info["sides"]["new"]) >= 172
+    rule = catalog_sides(0.7)
+    sides = {c: s for s, names in info["sides"].items() for c in names}
+    for f in files:
+        for row in pq.read_table(f, columns=["split", "objects"]).to_pylist():
+            assert all(o["category_split"] == rule.side(o["category"]) == sides[o["category"]] for o in row["objects"])
+            assert row["split"] == ("new" if any(o["category_split"] == "new" for o in row["objects"]) else "base")
+    card = (tmp_path / "shards" / "README.md").read_text()
+    assert "The reference: LVIS v1 train image counts" in card
+    assert "120 of the catalog's 172 categories are base and 52 new; the cut is `eggbeater` (39 train images)" in card
