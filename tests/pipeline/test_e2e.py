@@ -116,12 +116,17 @@ def test_shards_load_with_datasets_and_pandas(run_a):
 
 
 def test_leakage_rule_and_category_table(run_a):
+    from domain.catalog import catalog_sides
+
     cats = json.loads((run_a / "data" / "split" / "categories.json").read_text())["categories"]
     side = {c["category"]: c["side"] for c in cats}
-    n = len(cats)
-    assert sum(s == "base" for s in side.values()) == int(np.floor(0.7 * n + 0.5))
-    counts = [c["objects"] for c in cats]
-    assert counts == sorted(counts, reverse=True)
+    # the sides are the fixed rule's (LVIS v1 train image counts), not this run's frequencies: 120 of the
+    # 172 catalog categories base, listed in the rule's order whether or not this run drew them
+    rule = catalog_sides(0.7)
+    assert side == {c: rule.side(c) for c in side}
+    assert sum(c["catalog"] and c["side"] == "base" for c in cats) == 120
+    assert sum(c["catalog"] for c in cats) == 172
+    assert [c["lvis_rank"] for c in cats] == sorted(c["lvis_rank"] for c in cats)
     seen = {}
     for p in (run_a / "shards" / "data").glob("*.parquet"):
         for row in pq.read_table(p, columns=["id", "split", "objects"]).to_pylist():
