@@ -88,8 +88,8 @@ def split_table(split: dict) -> Table:
                  for side in ("base", "new") for measure in ("categories", "objects", "images"))
     c = split["categories"]
     return Table("split", ("label", "side", "measure", "count"), rows, "Base / new split",
-                 f"{c.get('total', 0)} LVIS categories: the {c.get('base', 0)} most frequent are base, "
-                 f"{c.get('new', 0)} new;\nan image with any new-category object is new")
+                 f"{c.get('total', 0)} LVIS categories in this run: {c.get('base', 0)} base, {c.get('new', 0)} new "
+                 f"(fixed by LVIS v1 train image counts);\nan image with any new-category object is new")
 
 
 def torque_edges() -> np.ndarray:
