@@ -7,7 +7,7 @@ stages:
   scenes:
     cmd: python -m pipeline run scenes
     deps: [pipeline, schemas, domain, stages/__init__.py, stages/scenes, prompts/catalog.yaml, prompts/materials.yaml, prompts/templates.yaml, prompts/lvis_v1_categories.tsv, prompts/llm]
-    params: [seed, chunk_size, scenes]
+    params: [seed, chunk_size, scenes, split]
     outs:
       - data/scenes: {persist: true, cache: false}
   dedup:
