@@ -1,6 +1,6 @@
 """Tiny models with random weights, built from small configs and saved as local folders, so every model
 backend runs through its real ``from_pretrained`` path offline (DESIGN.md section 6): a Stable Diffusion
-pipeline, a DPT depth model, OWLv2 / Grounding DINO / SAM / CLIPSeg, and CLIP.
+pipeline, a DPT depth model, OWLv2 / Grounding DINO / SAM / CLIPSeg, CLIP, and a chat LM.
 
 The tests build them in temporary folders; ``python tests/tiny_models.py DIR`` writes them all to DIR
 and prints the params that switch the whole DAG to them (tests/pipeline/test_dag_models.py runs that through
@@ -160,6 +160,42 @@ def build_tiny_clip(folder: Path) -> Path:
                          projection_dim=16)).save_pretrained(folder)
     CLIPProcessor(image_processor=CLIPImageProcessor(size={"shortest_edge": 32}, crop_size=32),
                   tokenizer=tok).save_pretrained(folder)
+    return folder
+
+
+# one token per printable character and newline, after the four special tokens (ids 0-3)
+LM_CHARS = [chr(i) for i in range(32, 127)] + ["\n"]
+# a chat template in the Jinja form `apply_chat_template` takes: each turn as "[role]" and its text
+CHAT_TEMPLATE = ("{% for m in messages %}[{{ m['role'] }}]\n{{ m['content'] }}\n{% endfor %}"
+                 "{% if add_generation_prompt %}[assistant]\n{% endif %}")
+
+
+def build_tiny_chat_lm(folder: Path, chat_template: str | None = None, sample: bool = False) -> Path:
+    """A random 2-layer LlamaForCausalLM (seed 0, 8,192 positions) and a character tokenizer (no merges:
+    one token per character of :data:`LM_CHARS`; ``<pad>``, ``<s>``, ``</s>``, ``<unk>`` are ids 0-3),
+    saved to ``folder``. ``chat_template`` is saved with the tokenizer when given (without one, a chat
+    backend must build its own prompt); ``sample`` writes ``do_sample: true`` into the generation config,
+    so a server that takes its defaults from there samples with the request's temperature and seed."""
+    import torch
+    from tokenizers import Tokenizer, decoders, models
+    from transformers import GenerationConfig, LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
+
+    folder.mkdir(parents=True, exist_ok=True)
+    vocab = {t: i for i, t in enumerate(["<pad>", "<s>", "</s>", "<unk>", *LM_CHARS])}
+    tok = Tokenizer(models.BPE(vocab=vocab, merges=[], unk_token="<unk>"))
+    tok.decoder = decoders.Fuse()
+    fast = PreTrainedTokenizerFast(tokenizer_object=tok, bos_token="<s>", eos_token="</s>", pad_token="<pad>",
+                                   unk_token="<unk>")
+    if chat_template is not None:
+        fast.chat_template = chat_template
+    fast.save_pretrained(folder)
+    torch.manual_seed(0)
+    cfg = LlamaConfig(vocab_size=len(vocab), hidden_size=32, intermediate_size=64, num_hidden_layers=2,
+                      num_attention_heads=4, num_key_value_heads=2, max_position_embeddings=8192,
+                      bos_token_id=1, eos_token_id=2, pad_token_id=0)
+    LlamaForCausalLM(cfg).save_pretrained(folder)
+    if sample:
+        GenerationConfig(bos_token_id=1, eos_token_id=2, pad_token_id=0, do_sample=True).save_pretrained(folder)
     return folder
 
 

@@ -14,29 +14,12 @@ from pipeline.store import ChunkStore
 from stages.scenes import ScenesConfig, ScenesStage
 from stages.scenes.hf_chat import TransformersChat, TransformersParams, compile_reply_grammar, plain_prompt
 from stages.scenes.llm import Request
-
-CHARS = [chr(i) for i in range(32, 127)] + ["\n"]
+from tiny_models import build_tiny_chat_lm
 
 
 @pytest.fixture(scope="module")
 def tiny_lm(tmp_path_factory) -> Path:
-    import torch
-    from tokenizers import Tokenizer, decoders, models
-    from transformers import LlamaConfig, LlamaForCausalLM, PreTrainedTokenizerFast
-
-    folder = tmp_path_factory.mktemp("tiny-lm")
-    vocab = {t: i for i, t in enumerate(["<pad>", "<s>", "</s>", "<unk>", *CHARS])}
-    tok = Tokenizer(models.BPE(vocab=vocab, merges=[], unk_token="<unk>"))  # no merges: one token per character
-    tok.decoder = decoders.Fuse()
-    fast = PreTrainedTokenizerFast(tokenizer_object=tok, bos_token="<s>", eos_token="</s>", pad_token="<pad>",
-                                   unk_token="<unk>")
-    fast.save_pretrained(folder)
-    torch.manual_seed(0)
-    cfg = LlamaConfig(vocab_size=len(vocab), hidden_size=32, intermediate_size=64, num_hidden_layers=2,
-                      num_attention_heads=4, num_key_value_heads=2, max_position_embeddings=8192,
-                      bos_token_id=1, eos_token_id=2, pad_token_id=0)
-    LlamaForCausalLM(cfg).save_pretrained(folder)
-    return folder
+    return build_tiny_chat_lm(tmp_path_factory.mktemp("tiny-lm"))  # no chat template: the plain prompt
 
 
 def params(folder: Path, **kw) -> TransformersParams:
