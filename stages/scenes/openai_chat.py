@@ -233,6 +233,10 @@ class OpenAIChat:
                 elif status in RETRY_STATUS or status >= 500:
                     last = f"HTTP {status} {self._brief(response)}"
                     wait = _retry_after(response)
+                elif self._refuses_model(response):  # a wrong model name refuses every request alike
+                    raise LLMUnavailable(f"{p.base_url}{self.path}: HTTP {status} {self._brief(response)} (the server "
+                                         f"does not serve scenes.openai.model {p.model!r}; GET {p.base_url}/models "
+                                         "lists what it does)")
                 else:
                     return RequestRefused("request_refused", f"HTTP {status} {self._brief(response)}")
             if k < p.retries:
@@ -243,6 +247,13 @@ class OpenAIChat:
 
     def _blank(self, text: str) -> str:
         return text.replace(self._secret, "***") if self._secret else text
+
+    def _refuses_model(self, response) -> bool:
+        """Whether a refusal is about the model name rather than this request: its error quotes the configured
+        model (OpenAI and vLLM: "The model `x` does not exist"; transformers serve: "Server is pinned to 'y';
+        requested 'x'.")."""
+        m = self.params.model
+        return any(q in response.text for q in (f"`{m}`", f"'{m}'", f'"{m}"', f'\\"{m}\\"'))
 
     def _brief(self, response) -> str:
         """The start of an error body, for a message (servers put the reason there), the key blanked out."""

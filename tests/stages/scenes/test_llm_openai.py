@@ -159,12 +159,28 @@ def test_a_wrong_key_or_url_stops_at_once(server, tmp_path):
     assert len(server.requests) == 1  # not retried
 
 
+def test_a_refusal_that_only_mentions_a_model_rejects_its_sample_only(server, tmp_path):
+    server.script = [Answer(400, body=json.dumps({"error": {"message": "this model refuses that prompt"}}).encode())]
+    run(config(server.url, concurrency=1), tmp_path)
+    assert [r["reason"] for r in rejects(tmp_path)] == ["request_refused"] and len(rows(tmp_path)) == 5
+
+
 def test_a_refused_request_rejects_its_sample_only(server, tmp_path):
     server.script = [Answer(400)]
     run(config(server.url, concurrency=1), tmp_path)
     rej = rejects(tmp_path)
     assert len(rows(tmp_path)) == 5 and [r["reason"] for r in rej] == ["request_refused"]
     assert "HTTP 400" in rej[0]["detail"]
+
+
+def test_a_model_the_server_does_not_serve_stops_at_once(server, tmp_path):
+    # what OpenAI, vLLM and transformers serve answer for a wrong model name: a 400/404 naming it, for every
+    # request alike, so it stops the stage instead of rejecting every scene as request_refused
+    # (transformers serve 5.27.1, seen: {"detail":"Server is pinned to '/tmp/m'; requested 'no-such-model'."})
+    server.script = [Answer(400, body=json.dumps({"detail": "Server is pinned to '/m'; requested 'test-model'."}).encode())]
+    with pytest.raises(LLMUnavailable, match="does not serve scenes.openai.model 'test-model'"):
+        run(config(server.url, concurrency=1), tmp_path)
+    assert len(server.requests) == 1 and not rows(tmp_path)
 
 
 def test_bad_replies_get_one_repair_turn_then_a_reject_with_the_raw_reply(server, tmp_path):
