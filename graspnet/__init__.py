@@ -12,6 +12,9 @@ trained without the pipeline. Which file holds what:
   ``part_map``);
 - ``weights.py``: safetensors loading (``load_net``), conversion of released checkpoints
   (``convert_weights``) and the restricted unpickler that admits only the GR-ConvNet release's globals;
+- ``header.py``: the safetensors header: the metadata keys the project writes (the NetSpec, the LVIS
+  categories a net trained on: ``train_categories``), one byte layout for the same tensors and
+  metadata, and a metadata rewrite that leaves every tensor's bytes alone;
 - ``geometry.py``: the crop around a target and the mapping of rectangles between image and net input;
 - ``decode.py``: grasp maps <-> rectangles (the training-target encoder and the decoder);
 - ``predict.py``: running a net on targets of an image (``NetPredictor``, ``Target``, ``JawRule``);

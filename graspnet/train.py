@@ -6,12 +6,11 @@ held-out validation, checkpoints and resume, :class:`~stages.grasp.train.TrainCo
 which runs the filter stage's cleaning) and its validation from the stage's metric. What is here needs
 neither: :func:`make_example` takes a scene of targets with their teacher grasps (duck-typed: a
 ``stages.grasp.teacher.SceneTargets``), :func:`grasp_loss` the net's maps and the example's targets, and
-:func:`save_weights` a net and its :class:`~graspnet.netspec.NetSpec`.
+:func:`save_weights` a net, its :class:`~graspnet.netspec.NetSpec` and the categories it trained on.
 """
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -64,14 +63,14 @@ def grasp_loss(pred, target):
     return lq + rest, lq
 
 
-def save_weights(net, spec: NetSpec, path: Path) -> None:
-    """The state dict as safetensors with the spec as its metadata, written atomically (same bytes for the
-    same weights)."""
-    from safetensors.torch import save_file
+def save_weights(net, spec: NetSpec, path: Path, train_categories=None) -> None:
+    """The state dict as safetensors with the spec as its metadata and, when given, the LVIS categories
+    the net trained on (``graspgen.train_categories``), written atomically; the same weights and
+    metadata give the same bytes (:func:`graspnet.header.canonical`: the metadata keys sorted)."""
+    from graspnet.header import canonical, categories_metadata, write_atomic
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    metadata = spec.to_metadata()
+    if train_categories is not None:
+        metadata.update(categories_metadata(train_categories))
     tensors = {k: v.detach().contiguous().clone() for k, v in net.state_dict().items()}
-    tmp = path.with_name(f".{path.name}.tmp")
-    save_file(tensors, str(tmp), metadata=spec.to_metadata())
-    os.replace(tmp, path)
+    write_atomic(canonical(tensors, metadata), path)

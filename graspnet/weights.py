@@ -437,24 +437,23 @@ def convert_weights(src: str | os.PathLike, dst: str | os.PathLike, spec: NetSpe
     metadata, or for a pickled release module :func:`infer_spec`; a bare state dict needs one. The
     tensors must fit ``spec.build()`` exactly (same keys, same shapes, checked before anything is
     written); they are written contiguous, in the net's dtypes, BatchNorm running statistics and
-    ``num_batches_tracked`` included. ``dst`` is written to a temporary name and then renamed.
+    ``num_batches_tracked`` included. ``dst`` is written to a temporary name and then renamed. A
+    safetensors source's ``graspgen.train_categories`` is kept; other sources have none (their training
+    data is unknown).
 
     Raises :class:`WeightsError` (:class:`UnsafeCheckpointError` for a refused pickle) with the reason
     and what to do, or ``FileNotFoundError`` when ``src`` does not exist.
     """
+    from graspnet.header import TRAIN_CATEGORIES_KEY, canonical, read_metadata, write_atomic
+
     src_path = _existing(src)
     tensors, spec, source = _read_source(src_path, spec, trust_pickle)
     tensors = _matched(spec, tensors, str(src_path))
-    from safetensors.torch import save_file
-
-    dst_path = Path(dst)
-    dst_path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = dst_path.with_name(f".{dst_path.name}.tmp-{os.getpid()}")
-    try:
-        save_file(tensors, str(tmp), metadata=spec.to_metadata())
-        os.replace(tmp, dst_path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    metadata = spec.to_metadata()
+    if source == "safetensors":  # a re-converted file keeps what it says it trained on
+        kept = read_metadata(src_path) or {}
+        metadata.update({k: kept[k] for k in (TRAIN_CATEGORIES_KEY,) if k in kept})
+    dst_path = write_atomic(canonical(tensors, metadata), dst)
     return Converted(dst_path, spec, len(tensors), source)
 
 

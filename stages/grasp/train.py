@@ -7,7 +7,11 @@ loss, writing the weights) is :mod:`graspnet.train`.
 Data: the base split of a set of shards. Every object and part gets its teacher grasps
 (:mod:`stages.grasp.teacher`: cleaned T~-positive antipodal grasps on the true masks); objects without
 one are skipped. A share ``val_fraction`` of the base images (chosen by a hash of the sample id, so the
-choice does not depend on the order or number of shards) is held out for validation.
+choice does not depend on the order or number of shards) is held out for validation. The LVIS categories
+of every object in the training images (targets and the objects around them, whose pixels the crops
+show; not the held-out images) are written into the weights (``graspgen.train_categories``,
+:mod:`graspnet.header`) and the training record, so an evaluation can tell which categories are new to
+the net.
 
 A training example is one target: with probability ``part_targets`` a part (its mask is the target
 channel, its teacher grasps the labels), else a whole object (its mask, all its parts' teacher grasps).
@@ -110,6 +114,7 @@ class Dataset:
     objects: int = 0
     teacher_grasps: int = 0
     files: list[str] = field(default_factory=list)
+    categories: set[str] = field(default_factory=set)  # LVIS names of every object in the training images
 
 
 def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter_config, progress=None) -> Dataset:
@@ -132,6 +137,8 @@ def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter
         ds.objects += len(t.objects)
         ds.teacher_grasps += sum(len(o.teacher) for o in t.objects)
         (ds.val if val else ds.train).append(t)
+        if not val:
+            ds.categories.update(o["category"] for o in row["objects"] if o["category"])
         if progress:
             progress(1)
     if not ds.train:
@@ -239,7 +246,8 @@ def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule
     record = {
         "spec": asdict(spec), "config": asdict(config), "run_seed": seed, "data": {
             "shards": str(config.shards), "files": data.files, "images": data.images, "train_images": len(data.train),
-            "val_images": len(data.val), "objects": data.objects, "teacher_grasps": data.teacher_grasps},
+            "val_images": len(data.val), "objects": data.objects, "teacher_grasps": data.teacher_grasps,
+            "categories": sorted(data.categories)},
         "steps": step, "history": history,
         "seconds_per_step": round((time.perf_counter() - t_loop) / steps_this_run, 3) if steps_this_run else None,
         "wall_seconds": round(seconds_before + time.perf_counter() - t0, 1),
@@ -247,7 +255,7 @@ def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule
         "threads": config.threads,
     }
     out = Path(config.out)
-    save_weights(net, spec, out)  # one metadata key: safetensors writes several in a random order
+    save_weights(net, spec, out, train_categories=data.categories)
     write_json(record, out.with_suffix(".json"))
     log(f"train-grasp: wrote {out} ({out.stat().st_size / 1e6:.2f} MB)")
     return record
