@@ -61,6 +61,16 @@ class NetParams:
                 "need jaw_ratio > 0 and 0 < min_jaw <= max_jaw")
         require(self.batch_size >= 1, "batch_size", "must be >= 1")
 
+    def predictor(self, net, spec):
+        """The :class:`graspnet.predict.NetPredictor` of ``net`` (its :class:`~graspnet.netspec.NetSpec`
+        ``spec``) with these decode and jaw settings: what the grasp stage runs, and what the evaluation
+        scores (``per_part`` aside: the evaluation takes one grasp an object)."""
+        from graspnet.predict import JawRule, NetPredictor
+
+        return NetPredictor(net, spec, JawRule(self.jaw_ratio, self.min_jaw, self.max_jaw), sigma_q=self.sigma_q,
+                            min_distance=self.min_distance, batch_size=self.batch_size,
+                            average_sigma=self.average_sigma)
+
 
 @dataclass(frozen=True)
 class GraspConfig:
@@ -128,7 +138,6 @@ class NetBackend:
     """A GR-ConvNet or GG-CNN from safetensors (:func:`graspnet.weights.load_net`)."""
 
     def __init__(self, config: GraspConfig, arch: str):
-        from graspnet.predict import JawRule, NetPredictor
         from graspnet.weights import load_net
 
         p = config.net
@@ -141,9 +150,7 @@ class NetBackend:
         self.model = f"{path.name}@sha256:{file_digest(path)[:12]}"
         self.spec = spec
         self.per_part = p.per_part
-        self.predictor = NetPredictor(net, spec, JawRule(p.jaw_ratio, p.min_jaw, p.max_jaw), sigma_q=p.sigma_q,
-                                      min_distance=p.min_distance, batch_size=p.batch_size,
-                                      average_sigma=p.average_sigma)
+        self.predictor = p.predictor(net, spec)
 
     def propose_scene(self, scene, rng):
         from graspnet.predict import Target
