@@ -195,9 +195,10 @@ shard:
 evaluate:               # base-to-new grasp success, target given (python -m pipeline eval-grasps)
   shards: shards        # = shard.out_dir
   weights: [models/graspnet/graspnet.safetensors]
-  baselines: true       # also min_area_rect and antipodal
+  baselines: true       # also min_area_rect, antipodal, the labeller (antipodal + T~ + cleaning) and the ceiling
   teacher_per_part: [16, 6]  # teacher densities (antipodal candidates per part), the first the headline
   max_images: 2000      # per split (the first in shard order); null = all. Bounds the stage's time at scale
+  min_category_objects: 30  # per-category figures only for categories with this many objects
 
 report:
   metrics: metrics.json  # every figure (dvc.yaml: an output; read by people and the plots)

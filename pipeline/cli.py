@@ -6,7 +6,8 @@
     stages                                                    list stages and their backends
     convert-weights IN OUT [--trust-pickle] [--spec JSON]     grasp-net checkpoint -> safetensors with its NetSpec
     train-grasp [--shards DIR] [--out FILE] [--steps N]       train the grasp net on the base split (train_grasp)
-    eval-grasps [--weights FILE ...] [--shards DIR]           base / new / H success, target given, + baselines
+    eval-grasps [--weights FILE ...] [--shards DIR]           base / new / H success with intervals, target given,
+                                                              + baselines, the labeller and the ceiling
     preview --out FILE [--n N] [--shards DIR] [--split S]     contact sheet of N seeded shard samples (PNG)
 
 A run with ``--limit`` or ``--ids`` is a debug run: it reads the previous stage's full output and writes
@@ -89,7 +90,10 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--split", nargs="+", default=["base", "new"], choices=["base", "new"])
     v.add_argument("--limit", type=int, help="only the first N images")
     v.add_argument("--max-images", type=int, help="only the first N images of each split (default: all)")
-    v.add_argument("--no-baselines", action="store_true", help="skip min_area_rect and antipodal")
+    v.add_argument("--no-baselines", action="store_true",
+                   help="skip min_area_rect, antipodal, the labeller and the ceiling")
+    v.add_argument("--min-category-objects", type=int,
+                   help="per-category figures only from this many objects (default: evaluate.min_category_objects)")
     v.add_argument("--teacher-per-part", type=int, nargs="+",
                    help="teacher densities, the first the headline (default: evaluate.teacher_per_part)")
     v.add_argument("--json", help="also write the result to this JSON file")
@@ -175,7 +179,8 @@ def _train_grasp(args: argparse.Namespace, params: dict) -> int:
 def _eval_grasps(args: argparse.Namespace, params: dict) -> int:
     from stages import get_stage
     from stages.evaluate import run_evaluation
-    from stages.grasp.evaluation import format_table
+    from stages.grasp.eval_table import format_table
+    from stages.grasp.evaluation import leak_warnings
 
     stage = make_stage(get_stage("evaluate"), params, source=args.params)
     weights = stage.config.weights if args.weights is None else args.weights
@@ -184,19 +189,24 @@ def _eval_grasps(args: argparse.Namespace, params: dict) -> int:
         raise ConfigError(f"--limit must be >= 1, got {args.limit}")
     if args.max_images is not None and args.max_images < 1:
         raise ConfigError(f"--max-images must be >= 1, got {args.max_images}")
+    min_objects = stage.config.min_category_objects if args.min_category_objects is None else args.min_category_objects
+    if min_objects < 1:
+        raise ConfigError(f"--min-category-objects must be >= 1, got {min_objects}")
     _threads()
     try:
         result = run_evaluation(shards, weights, stage.run.seed, stage.sections["grasp"], stage.sections["filter"],
                                 baselines=not args.no_baselines, limit=args.limit, splits=args.split,
                                 progress=not args.no_progress,
                                 teacher_per_part=args.teacher_per_part or stage.config.teacher_per_part,
-                                max_images=args.max_images)
+                                max_images=args.max_images, min_category_objects=min_objects)
     except (FileNotFoundError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     if args.json:
         write_json(result, Path(args.json))
     print(format_table(result))
+    for line in leak_warnings(result):
+        print(line, file=sys.stderr)
     return 0
 
 

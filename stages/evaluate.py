@@ -1,9 +1,13 @@
 """Stage evaluate: base-to-new grasp success of the configured nets and baselines on the shards.
 
 Scores with :mod:`stages.grasp.evaluation` (target given, teacher grasps from the true masks) on the
-shards the shard stage wrote, for each weights file in ``evaluate.weights`` and, with
-``evaluate.baselines``, the minimum-area-rectangle and antipodal baselines. The teacher uses the
-``grasp.antipodal`` and ``filter`` sections, as the grasp and filter stages do. The result goes to
+shards the shard stage wrote, for each weights file in ``evaluate.weights`` (run with the grasp stage's
+``grasp.net`` decode and jaw settings) and, with ``evaluate.baselines``, the minimum-area-rectangle and
+antipodal baselines, the pipeline's labeller and the ceiling (a second teacher draw). The teacher uses
+the ``grasp.antipodal`` and ``filter`` sections, as the grasp and filter stages do. A net's new figure
+is over the categories its weights say it never trained on; the stage warns (and the result lists,
+``leaked_categories``) when new-side categories are among them. Per-category figures need
+``evaluate.min_category_objects`` objects. The result goes to
 ``<data>/evaluate/grasp_eval.json``; the report stage copies it into ``metrics.json``. The same result is
 printed by ``python -m pipeline eval-grasps``, which takes any weights on any shards.
 
@@ -35,8 +39,11 @@ class EvaluateConfig:
     baselines: bool = True
     teacher_per_part: tuple[int, ...] = (16, 6)  # teacher densities; the first is the headline
     max_images: int | None = 2000  # per split, the first in shard order; None = all
+    min_category_objects: int = 30  # per-category figures only for categories with this many objects
 
     def __post_init__(self) -> None:
+        require(self.min_category_objects >= 1, "min_category_objects",
+                f"must be >= 1, got {self.min_category_objects}")
         require(self.max_images is None or self.max_images >= 1, "max_images",
                 f"must be >= 1 (or null for all), got {self.max_images}")
         require(len(set(self.weights)) == len(self.weights), "weights", "lists a file twice")
@@ -46,7 +53,8 @@ class EvaluateConfig:
 
 PROTOCOL = ("target given: one grasp per (image, object), success iff IoU > 0.25 and angle difference < 30 deg "
             "with a teacher grasp (cleaned T~-positive antipodal grasps on the true masks, teacher_per_part "
-            "candidates per part); base/new by the object's LVIS category")
+            "candidates per part); base/new by the object's LVIS category, a net's new over the categories it "
+            "never trained on; 95% intervals (Wilson; H by the delta method); ceiling = a second teacher draw")
 
 
 def _weights(weights) -> list[Path]:
@@ -61,7 +69,8 @@ def _weights(weights) -> list[Path]:
 
 def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config, baselines: bool = True,
                    limit: int | None = None, splits=("base", "new"), progress: bool = True,
-                   teacher_per_part=(16, 6), max_images: int | None = None) -> dict:
+                   teacher_per_part=(16, 6), max_images: int | None = None,
+                   min_category_objects: int = 30) -> dict:
     """Load the methods and score them on the shards in this process (``eval-grasps``; the stage spreads
     the same rows over its workers): the first ``max_images`` images of each split (None: all), then the
     first ``limit`` of those."""
@@ -69,16 +78,17 @@ def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config
 
     from pipeline.runner import progress_bar
     from dataset.shards import shard_rows
-    from stages.grasp.evaluation import evaluate, load_methods
+    from stages.grasp.evaluation import evaluate, load_methods, net_categories
 
     paths = _weights(weights)
-    methods = load_methods(paths, grasp_config.antipodal, seed, baselines)
+    methods = load_methods(paths, grasp_config, seed, baselines)
     rows = chain.from_iterable(islice(shard_rows(Path(shards), [s]), max_images) for s in splits)
     if limit is not None:
         rows = islice(rows, limit)
     bar = progress_bar(limit, "evaluate", enabled=progress)
     result = evaluate(rows, methods, seed, grasp_config.antipodal, filter_config, teacher_per_part,
-                      progress=bar.update)
+                      progress=bar.update, train_categories=net_categories(paths),
+                      min_category_objects=min_category_objects)
     bar.close()
     return {**result, "weights": {p.stem: str(w) for p, w in zip(paths, weights)}, "protocol": PROTOCOL}
 
@@ -156,7 +166,7 @@ class EvaluateStage(SinkStage):
     def setup(self) -> None:
         from stages.grasp.evaluation import load_methods
 
-        self.methods = load_methods(_weights(self.config.weights), self.sections["grasp"].antipodal, self.run.seed,
+        self.methods = load_methods(_weights(self.config.weights), self.sections["grasp"], self.run.seed,
                                     self.config.baselines)
 
     def plan(self, ctx: SinkContext) -> list[EvaluateTask]:
@@ -168,16 +178,19 @@ class EvaluateStage(SinkStage):
         return [EvaluateTask(*s) for s in row_slices(Path(self.config.shards), self.config.max_images, ctx.selection.limit)]
 
     def finish(self, ctx: SinkContext, records: list[dict]) -> dict:
-        from stages.grasp.evaluation import Tallies, densities_of, summarize
+        from stages.grasp.evaluation import (Tallies, densities_of, leak_warnings, method_names, net_categories,
+                                             summarize)
 
         c = self.config
         paths = _weights(c.weights)
-        names = [p.stem for p in paths] + (["min_area_rect", "antipodal"] if c.baselines else [])  # load_methods'
-        merged = Tallies.empty(densities_of(self.sections["grasp"].antipodal, c.teacher_per_part), names)
+        merged = Tallies.empty(densities_of(self.sections["grasp"].antipodal, c.teacher_per_part),
+                               method_names(paths, c.baselines))  # load_methods' names
         for r in records:
             merged.merge(r["tallies"])
-        result = {**summarize(merged), "weights": {p.stem: str(w) for p, w in zip(paths, c.weights)},
-                  "protocol": PROTOCOL}
+        result = {**summarize(merged, net_categories(paths), c.min_category_objects),
+                  "weights": {p.stem: str(w) for p, w in zip(paths, c.weights)}, "protocol": PROTOCOL}
+        for line in leak_warnings(result):
+            ctx.log(f"evaluate: {line}")
         write_json({"config": asdict(c), **result}, Path(ctx.out) / RESULT)
         rows = result["objects"]["rows"]
         return {"files": [RESULT], "n_in": rows, "n_out": rows}

@@ -98,8 +98,9 @@ shard:
 evaluate:               # base-to-new grasp success, target given (python -m pipeline eval-grasps)
   shards: data/eval/shards  # = shard.out_dir
   weights: [models/graspnet/graspnet.safetensors]
-  baselines: true       # also min_area_rect and antipodal
+  baselines: true       # also min_area_rect, antipodal, the labeller (antipodal + T~ + cleaning) and the ceiling
   teacher_per_part: [16, 6]  # teacher densities (antipodal candidates per part), the first the headline
+  min_category_objects: 30  # per-category figures only for categories with this many objects
 
 report:
   metrics: data/eval/metrics.json

@@ -5,6 +5,11 @@ whatever backend labelled the shards, so a net is never scored against its own l
 of every object, the antipodal proposer (``grasp.antipodal`` params) runs on the part mask with its own
 generator (run seed, sample id, ``"teacher"``, object, part), T~ scores the candidates on the part's hull,
 and the filter's checks (ownership, jaw collision; ``filter`` params) keep the clean positives.
+
+The same computation under another stream name is another labeller of the same family: under
+``"grasp"`` (the grasp stage's stream) with the ``grasp.antipodal`` settings it is the pipeline's own
+antipodal labeller, the grasp and filter stages run on the true masks; under any other name it is an
+independent draw of the teacher (the evaluation's ceiling, :mod:`stages.grasp.eval_methods`).
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ class TargetPart:
     part_index: int
     mask: np.ndarray  # (H, W) bool
     teacher: np.ndarray  # (M, 5) clean positive grasps (cx, cy, w, h, theta_deg), image pixels
+    torque: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (M,) their T~, in candidate order
 
 
 @dataclass
@@ -59,28 +65,33 @@ class SceneTargets:
     objects: list[TargetObject]
 
 
-def scene_targets(row: dict, seed: int, antipodal: AntipodalParams, filter_config, with_image: bool = True) -> SceneTargets:
-    """Teacher grasps for every object and part of one shard row (``schemas.SHARD``)."""
+def scene_targets(row: dict, seed: int, antipodal: AntipodalParams, filter_config, with_image: bool = True,
+                  stream: str = TEACHER_STREAM) -> SceneTargets:
+    """Teacher grasps for every object and part of one shard row (``schemas.SHARD``), in candidate order
+    (each part's proposer order), with their T~. ``stream``: the name in the parts' generators
+    (module doc)."""
     from stages.filter import SceneMasks, score_grasps
 
     masks = SceneMasks.from_ground(row)  # shard objects carry the ground records' fields
     candidates = []
     for (i, j), pm in masks.parts.items():
-        g, _ = propose(pm, antipodal, rng_for(seed, row["id"], TEACHER_STREAM, i, j))
+        g, _ = propose(pm, antipodal, rng_for(seed, row["id"], stream, i, j))
         candidates += [{"object_index": i, "part_index": j, "cx": cx, "cy": cy, "w": w, "h": h, "theta": th}
                        for cx, cy, w, h, th in g.tolist()]
     scored, _ = score_grasps(candidates, masks, filter_config.boundary, filter_config)
     positives: dict[tuple[int, int], list] = {}
     for g in scored:
         if g["positive"]:
-            positives.setdefault((g["object_index"], g["part_index"]), []).append([g[c] for c in ("cx", "cy", "w", "h", "theta")])
+            positives.setdefault((g["object_index"], g["part_index"]), []).append(
+                [g[c] for c in ("cx", "cy", "w", "h", "theta", "torque")])
     objects = []
     for o in row["objects"]:
         i = o["object_index"]
         target = TargetObject(i, o["name"], o["category"], o["category_split"], masks.objects[i], tuple(o["bbox"]))
         for p in o["parts"]:
             j = p["part_index"]
-            target.parts.append(TargetPart(j, masks.parts[(i, j)], np.asarray(positives.get((i, j), []), np.float64).reshape(-1, 5)))
+            found = np.asarray(positives.get((i, j), []), np.float64).reshape(-1, 6)
+            target.parts.append(TargetPart(j, masks.parts[(i, j)], found[:, :5], found[:, 5]))
         objects.append(target)
     image = decode_image(row["image"]["bytes"]) if with_image else None
     depth = None

@@ -133,7 +133,7 @@ def test_evaluation_scores_known_answers(tiny):
         return [(None, None) for _ in scene.objects]
 
     res = evaluate(shard_rows(tiny / "shards"), {"oracle": oracle, "turned": turned, "nothing": nothing}, 3,
-                   AntipodalParams(), FilterConfig())
+                   AntipodalParams(), FilterConfig(), min_category_objects=1)
     counts, m = res["objects"], res["methods"]
     assert counts["objects"] == counts["base"] + counts["new"] > 0 and counts["rows"] == 12
     assert m["oracle"]["scene"] == 1.0 and m["turned"]["scene"] == 0.0 and m["nothing"]["scene"] == 0.0
@@ -147,6 +147,12 @@ def test_evaluation_scores_known_answers(tiny):
     assert all(c["success"] == 1.0 for c in cats.values())
     assert all(c["success"] == 0.0 for c in m["turned"]["by_category"].values())
     assert {c["split"] for c in cats.values()} <= {"base", "new"}
+    assert m["nothing"]["no_grasp"] == counts["objects"] and m["oracle"]["no_grasp"] == 0
+    # with a minimum of 1000 objects no category is shown, and every object is counted as left out
+    few = evaluate(shard_rows(tiny / "shards"), {"oracle": oracle}, 3, AntipodalParams(), FilterConfig(),
+                   min_category_objects=1000)["methods"]["oracle"]
+    assert few["by_category"] == {}
+    assert sum(v["objects"] for v in few["categories_left_out"].values()) == counts["objects"]
 
 
 def test_eval_grasps_command_prints_every_method(tiny, capsys):
@@ -156,16 +162,19 @@ def test_eval_grasps_command_prints_every_method(tiny, capsys):
                "--json", str(out_json), "--no-progress"])
     assert rc == 0
     text = capsys.readouterr().out
-    for name in ("a", "min_area_rect", "antipodal"):
+    for name in ("a", "min_area_rect", "antipodal", "labeller", "ceiling"):
         assert sum(line.strip().startswith(name + " ") for line in text.splitlines()) == 2, text  # two teachers
     assert "teacher: 16 antipodal candidates per part, cleaned (headline)" in text
     result = json.loads(out_json.read_text())
-    assert set(result["methods"]) == {"a", "min_area_rect", "antipodal"}
+    assert set(result["methods"]) == {"a", "min_area_rect", "antipodal", "labeller", "ceiling"}
     assert set(result["by_teacher"]) == {"16", "6"} and result["teacher_per_part"] == 16
     assert result["methods"] == result["by_teacher"]["16"]["methods"]
     for r in result["methods"].values():
         assert r["images"] == result["objects"]["images"]
         assert all(v is None or 0.0 <= v <= 1.0 for v in (r["base"], r["new"], r["H"], r["scene"]))
+        for k in ("base", "new", "H", "scene"):  # every rate with its interval around it
+            assert r[k] is None or r[f"{k}_ci"][0] <= r[k] <= r[f"{k}_ci"][1]
+    assert result["methods"]["a"]["train_categories"]["known"] and result["unchecked_nets"] == []
     assert main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", str(tiny / "nope.safetensors")]) == 1
 
 
@@ -190,10 +199,11 @@ def test_tallies_of_a_partition_of_the_rows_merge_to_those_of_all(tiny):
     from dataset.export import shard_rows
     from stages.filter import FilterConfig
     from stages.grasp.antipodal import AntipodalParams
+    from stages.grasp import GraspConfig
     from stages.grasp.evaluation import evaluate, load_methods, summarize, tally
 
     rows = list(shard_rows(tiny / "shards"))
-    methods = load_methods([], AntipodalParams(), 3)  # the two baselines: right on some objects, not all
+    methods = load_methods([], GraspConfig(backend="antipodal"), 3)  # the baselines: right on some objects, not all
     args = (methods, 3, AntipodalParams(), FilterConfig(), (16, 6))
     whole = summarize(tally(rows, *args))
     parts = tally(rows[:5], *args).merge(tally(rows[5:6], *args)).merge(tally(rows[6:], *args))
@@ -239,3 +249,65 @@ def test_the_evaluate_stage_spread_over_row_groups_scores_what_eval_grasps_score
                             progress=False)
     assert {k: v for k, v in stored.items() if k != "config"} == json.loads(json.dumps(direct))
     assert stored["objects"]["rows"] == sum(min(5, n) for n in per_split.values())
+
+
+def test_the_weights_list_the_categories_of_the_training_images(tiny):
+    """train-grasp's categories: those of every object in the base images it trained on, not the held-out
+    ones (val_fraction 0.3 of this run) and never a new-side one."""
+    from dataset.export import shard_rows
+    from graspnet.header import train_categories
+    from stages.grasp.train import is_validation
+
+    assert (tiny / "a.safetensors").exists() or _train(tiny, "a", ["--steps", "4"])[0] == 0
+    rows = list(shard_rows(tiny / "shards", ["base"]))
+    trained = {o["category"] for r in rows if not is_validation(r["id"], 0.3) for o in r["objects"]}
+    new = {o["category"] for r in shard_rows(tiny / "shards", ["new"]) for o in r["objects"] if o["category_split"] == "new"}
+    assert train_categories(tiny / "a.safetensors") == trained
+    assert trained and not trained & new
+    assert json.loads((tiny / "a.json").read_text())["data"]["categories"] == sorted(trained)
+
+
+def test_the_labeller_offers_the_top_positive_label_the_pipeline_wrote(tiny):
+    """The tiny run is labelled by the antipodal backend and the filter, so its shards hold the labeller's
+    grasps: for every object the labeller's grasp is the stored positive with the highest T~."""
+    from dataset.export import shard_rows
+    from stages.filter import FilterConfig
+    from stages.grasp import GraspConfig
+    from stages.grasp.eval_methods import LABELLER, draw_labels, load_methods
+
+    labeller = load_methods([], GraspConfig(backend="antipodal"), 3)[LABELLER]
+    n = none = 0
+    for row in shard_rows(tiny / "shards"):
+        labels = draw_labels(labeller, row, 3, GraspConfig().antipodal, FilterConfig())
+        for o, g in zip(row["objects"], labels):
+            pos = [x for x in row["grasps"] if x["object_index"] == o["object_index"] and x["positive"]]
+            if not pos:
+                assert g is None
+                none += 1
+                continue
+            top = max(pos, key=lambda x: x["torque"])  # max keeps the first of equal ones, as the export's sort
+            assert np.allclose(g, [top[c] for c in ("cx", "cy", "w", "h", "theta")], rtol=0, atol=1e-9)
+            n += 1
+    assert n > 20
+
+
+def test_eval_grasps_warns_when_a_new_category_is_one_the_net_trained_on(tiny, capsys):
+    from dataset.export import shard_rows
+    from graspnet.header import categories_metadata, rewrite_metadata
+
+    assert (tiny / "a.safetensors").exists() or _train(tiny, "a", ["--steps", "4"])[0] == 0
+    new = sorted({o["category"] for r in shard_rows(tiny / "shards", ["new"]) for o in r["objects"]
+                  if o["category_split"] == "new"})
+    leaky = tiny / "leaky.safetensors"
+    rewrite_metadata(tiny / "a.safetensors", categories_metadata(["made-up", new[0]]), out=leaky)
+    out_json = tiny / "eval-leaky.json"
+    rc = main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", str(leaky), "--no-baselines",
+               "--teacher-per-part", "16", "--json", str(out_json), "--no-progress"])
+    assert rc == 0
+    err = capsys.readouterr().err
+    assert "WARNING: leaky trained on 1 of the new side's categories here (" in err and new[0] in err
+    result = json.loads(out_json.read_text())
+    leak = result["leaked_categories"]["leaky"]
+    assert leak["categories"] == [new[0]] and leak["objects"] >= 1
+    m = result["methods"]["leaky"]
+    assert m["new_objects"] + leak["objects"] == m["train_categories"]["new_with_leaked_objects"] == result["objects"]["new"]
