@@ -113,12 +113,16 @@ class Dataset:
     images: int = 0
     objects: int = 0
     teacher_grasps: int = 0
+    train_images: int = 0
+    val_images: int = 0
     files: list[str] = field(default_factory=list)
     categories: set[str] = field(default_factory=set)  # LVIS names of every object in the training images
 
 
-def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter_config, progress=None) -> Dataset:
-    """Teacher targets for the base split of ``shards``."""
+def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter_config, progress=None,
+                 keep: bool = True) -> Dataset:
+    """Teacher targets for the base split of ``shards``. ``keep=False``: the counts and categories only (no
+    image decoded, no scene kept), what a training run on these shards would see without its memory."""
     from dataset.shards import shard_files, shard_rows
 
     shards = Path(shards)
@@ -129,19 +133,22 @@ def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter
     dense = dataclasses.replace(antipodal, per_part=config.teacher_per_part)
     for row in shard_rows(shards, ("base",)):
         val = is_validation(row["id"], config.val_fraction)
-        t = scene_targets(row, seed, antipodal if val else dense, filter_config)
+        t = scene_targets(row, seed, antipodal if val else dense, filter_config, with_image=keep)
         t.objects = [o for o in t.objects if len(o.teacher)]
         if not t.objects:
             continue
         ds.images += 1
         ds.objects += len(t.objects)
         ds.teacher_grasps += sum(len(o.teacher) for o in t.objects)
-        (ds.val if val else ds.train).append(t)
+        if keep:
+            (ds.val if val else ds.train).append(t)
+        ds.val_images += val
+        ds.train_images += not val
         if not val:
             ds.categories.update(o["category"] for o in row["objects"] if o["category"])
         if progress:
             progress(1)
-    if not ds.train:
+    if not ds.train_images:
         raise ValueError(f"train-grasp: no base object in {shards} has a teacher grasp")
     return ds
 
@@ -245,8 +252,8 @@ def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule
     bar.close()
     record = {
         "spec": asdict(spec), "config": asdict(config), "run_seed": seed, "data": {
-            "shards": str(config.shards), "files": data.files, "images": data.images, "train_images": len(data.train),
-            "val_images": len(data.val), "objects": data.objects, "teacher_grasps": data.teacher_grasps,
+            "shards": str(config.shards), "files": data.files, "images": data.images, "train_images": data.train_images,
+            "val_images": data.val_images, "objects": data.objects, "teacher_grasps": data.teacher_grasps,
             "categories": sorted(data.categories)},
         "steps": step, "history": history,
         "seconds_per_step": round((time.perf_counter() - t_loop) / steps_this_run, 3) if steps_this_run else None,

@@ -54,3 +54,30 @@ def test_bad_training_categories_are_refused():
         categories_from({TRAIN_CATEGORIES_KEY: "[mug"})
     with pytest.raises(ValueError, match="non-empty strings"):
         categories_metadata(["mug", ""])
+
+
+SHIPPED = ROOT / "models" / "graspnet" / "graspnet.safetensors"
+# sha256 over "name|dtype|shape|" and the bytes of every tensor (names sorted) of the shipped weights as
+# trained (commit c6dcef3), computed before their training categories were written into the header
+SHIPPED_TENSORS = "64f24ffc2fc426d88ae56d75dd151046da96e6149046ecb9251cf064e2809d39"
+
+
+def test_the_shipped_weights_list_their_training_categories_and_kept_every_tensor():
+    from safetensors import safe_open
+
+    from graspnet.header import train_categories
+    from graspnet.weights import load_net
+
+    digest = hashlib.sha256()
+    with safe_open(str(SHIPPED), framework="np") as f:
+        for k in sorted(f.keys()):
+            a = f.get_tensor(k)
+            digest.update(f"{k}|{a.dtype.str}|{a.shape}|".encode())
+            digest.update(a.tobytes())
+    assert digest.hexdigest() == SHIPPED_TENSORS
+    cats = train_categories(SHIPPED)
+    assert cats is not None and len(cats) == 120
+    assert {"knife", "hammer", "teapot"} <= cats and "mallet" not in cats  # a base tool, and a new-side one
+    card = (SHIPPED.parent / "README.md").read_text()
+    assert "The 120 LVIS categories" in card and all(c in card for c in cats)
+    load_net(SHIPPED)
