@@ -12,9 +12,10 @@ is over the categories its weights say it never trained on; the stage warns (and
 printed by ``python -m pipeline eval-grasps``, which takes any weights on any shards.
 
 The stage scores the first ``evaluate.max_images`` images of each split (2,000 by default), so its cost
-stops growing with the run: it takes 0.11-0.15 s an image on one core (`bench/bench_scale.py`,
-`bench/bench_sinks.py`), which is 30-40 hours for a million images and 7-10 core-minutes for the capped
-4,000, spread over the executor a row group (64 images) a task, so about 10 s on 64 workers. At
+stops growing with the run: it took 0.11-0.15 s an image on one core (`bench/bench_scale.py`,
+`bench/bench_sinks.py`) before the labeller and ceiling rows, which add about half of that (a teacher
+draw each a density), so 0.17-0.23 s: 50-65 hours for a million images and 11-15 core-minutes for the
+capped 4,000, spread over the executor a row group (64 images) a task, so about 15 s on 64 workers. At
 about three objects an image, 2,000 images put the standard error of a success rate near 0.8,
 sqrt(p (1 - p) / n), below 0.01.
 """
