@@ -29,7 +29,7 @@ Honesty of the figures:
 - **The ceiling** (a second teacher draw) says how far below 1.0 a perfect labeller of the teacher's
   family lands; the **labeller** row is the pipeline's own labels scored the same way.
 - **Per-category figures** only for categories with at least ``min_category_objects`` objects (30 by
-  default: a rate of 0.8 on 30 objects is +-0.15 wide); the others are counted, not shown.
+  default: 24 of 30 objects is 0.63-0.90 at 95%); the others are counted, not shown.
 """
 
 from __future__ import annotations
