@@ -311,7 +311,8 @@ def _grasp_eval(data_dir: Path) -> dict | None:
     if not path.exists():
         return None
     result = json.loads(path.read_text())
-    return {k: result[k] for k in ("protocol", "teacher_per_part", "objects", "methods", "by_teacher", "weights")
+    return {k: result[k] for k in ("protocol", "teacher_per_part", "objects", "methods", "by_teacher", "weights",
+                                   "leaked_categories", "unchecked_nets", "min_category_objects", "ceiling_stream")
             if k in result}
 
 
