@@ -38,7 +38,8 @@ bit, do not depend on the chunk size, the workers or the executor), as tasks the
 4. **Decide** (:func:`keep_first`, in the stage's process): in index order, a scene is dropped iff a
    *kept* candidate scores above the threshold, matched to the best-scoring kept candidate (equal: the
    earliest). A kept scene's ``nearest_id`` / ``nearest_score`` are its best kept candidate's (null when
-   no earlier scene reaches the gate). O(N + pairs) time and memory.
+   none of its candidates is kept: no earlier scene reaches the gate, or every one retrieved was itself
+   dropped). O(N + pairs) time and memory.
 
 Exactness: the rule is applied exactly to the retrieved pairs; the clusters only group the work. A
 near-duplicate pair is missed only if its pooled cosine is below the gate (pairs of template scenes above

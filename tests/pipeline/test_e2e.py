@@ -82,7 +82,9 @@ def test_summary_holds_the_headline_figures_of_the_run(run_a):
     assert (s["grasps"]["total"], s["grasps"]["positive"]) == (len(grasps), positive)
     assert s["grasps"]["positive_share"] == round(positive / len(grasps), 4)
     ev = json.loads((run_a / "data" / "evaluate" / "grasp_eval.json").read_text())["methods"]
-    assert set(s["success"]) == set(ev) and s["success"]["graspnet"]["new"] == round(ev["graspnet"]["new"], 4)
+    assert set(s["success"]) == set(ev)
+    for name, m in ev.items():  # a rate with no object to score (a net's new side, all trained on) is left out
+        assert s["success"][name] == {k: round(m[k], 4) for k in ("base", "new", "H") if m.get(k) is not None}
 
     def leaves(d):
         return sum(leaves(v) if isinstance(v, dict) else 1 for v in d.values())

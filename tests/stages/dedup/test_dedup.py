@@ -360,7 +360,11 @@ def test_stage_matches_find_duplicates_and_resumes_to_the_same_bytes(tmp_path, e
     assert {r["id"]: r["detail"].split()[-1] for r in rejects} == want  # "... against kept scene <id>"
     assert all(r["reason"] == "near_duplicate" for r in rejects)
     kept = [r for k in store.chunks() for r in store.read(k).to_pylist()]
-    assert kept[0]["nearest_id"] is None and all(0 <= r["nearest_score"] <= 0.5 for r in kept[1:])
+    assert kept[0]["nearest_id"] is None
+    assert all((r["nearest_id"] is None) == (r["nearest_score"] is None) for r in kept)
+    # a kept scene's nearest is its best kept candidate, below the threshold; none when every one of its
+    # 3 candidates was itself dropped (seed 4 has such a scene: 10 of its 24 scenes go at 0.5)
+    assert all(0 <= r["nearest_score"] <= 0.5 for r in kept[1:] if r["nearest_score"] is not None)
 
     def tree():
         return {p.name: p.read_bytes() for p in sorted((tmp_path / "dedup").iterdir())}
