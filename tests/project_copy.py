@@ -26,6 +26,22 @@ def copy_project(dst: Path) -> Path:
     return dst
 
 
+def write_tiny_params(project: Path, seed: int, num_scenes: int, size: int, preview: int, **overrides) -> None:
+    """The project's params.yaml shrunk to a tiny run (chunks of 4, one worker), into ``project``;
+    ``overrides``: section -> keys to set."""
+    import yaml
+
+    params = yaml.safe_load((ROOT / "params.yaml").read_text())
+    params.update(seed=seed, chunk_size=4)
+    params["scenes"]["num_scenes"] = num_scenes
+    params["render"].update(width=size, height=size)
+    params["report"]["preview"] = preview
+    params["executor"]["workers"] = 1
+    for section, keys in overrides.items():
+        params[section].update(keys)
+    (project / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
+
+
 def dvc_env(tmp: Path) -> dict[str, str]:
     return {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}", "OMP_NUM_THREADS": "1",
             "HF_HUB_OFFLINE": "1", "GIT_CONFIG_GLOBAL": str(tmp / "gitconfig"),

@@ -31,10 +31,10 @@ print(json.dumps({{"capability": torch.backends.cpu.get_cpu_capability(), "diges
 """
 
 
-def _probe(env_over: dict[str, str], via_pipeline: bool = True) -> dict:
+def _probe(env_over: dict[str, str]) -> dict:
     env = {k: v for k, v in os.environ.items() if k not in numerics.wanted() and k != "OPENCV_CPU_DISABLE"}
     env.update(env_over)
-    code = _PROBE.format(pre="import pipeline.config" if via_pipeline else "", keys=sorted(numerics.wanted()))
+    code = _PROBE.format(pre="import pipeline.config", keys=sorted(numerics.wanted()))
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr[-2000:]
     return json.loads(r.stdout.strip().splitlines()[-1])

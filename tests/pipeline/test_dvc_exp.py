@@ -6,9 +6,8 @@ from __future__ import annotations
 import json
 
 import pytest
-import yaml
 
-from project_copy import ROOT, copy_project, dvc_env, run
+from project_copy import copy_project, dvc_env, run, write_tiny_params
 
 pytestmark = pytest.mark.slow
 
@@ -16,14 +15,7 @@ pytestmark = pytest.mark.slow
 def test_dvc_exp_show_puts_two_experiments_headline_figures_side_by_side(tmp_path):
     env = dvc_env(tmp_path)
     project = copy_project(tmp_path / "project")
-    params = yaml.safe_load((ROOT / "params.yaml").read_text())
-    params.update(seed=2, chunk_size=4)
-    params["scenes"]["num_scenes"] = 6
-    params["render"].update(width=128, height=128)
-    params["report"]["preview"] = 0
-    params["executor"]["workers"] = 1
-    params["evaluate"]["baselines"] = False
-    (project / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
+    write_tiny_params(project, seed=2, num_scenes=6, size=128, preview=0, evaluate={"baselines": False})
     for cmd in (("git", "init", "-q"), ("dvc", "init", "-q"), ("git", "add", "-A"), ("git", "commit", "-q", "-m", "tiny")):
         run(*cmd, cwd=project, env=env)
     for n in (5, 7):

@@ -7,12 +7,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-import yaml
 
-from project_copy import copy_project, dvc_env
+from project_copy import copy_project, dvc_env, write_tiny_params
 from project_copy import run as run_cmd
 
-ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.slow
 
 
@@ -28,13 +26,7 @@ def test_dvc_import_and_get_bring_the_shards_to_a_training_repo(tmp_path):
 
     # the producer: a clone of the project with a small run, its shards pushed to a local remote
     project = copy_project(tmp_path / "project")
-    params = yaml.safe_load((ROOT / "params.yaml").read_text())
-    params.update(seed=4, chunk_size=4)
-    params["scenes"]["num_scenes"] = 8
-    params["render"].update(width=160, height=160)
-    params["report"]["preview"] = 4
-    params["executor"]["workers"] = 1
-    (project / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
+    write_tiny_params(project, seed=4, num_scenes=8, size=160, preview=4)
     run("git", "init", "-q", cwd=project)
     run("dvc", "init", "-q", cwd=project)
     run("dvc", "remote", "add", "-d", "store", str(tmp_path / "remote"), cwd=project)
