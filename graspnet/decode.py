@@ -57,6 +57,55 @@ def draw_grasp_maps(rects: np.ndarray, size: int, width_scale: float, region: fl
     return q, cos2, sin2, width
 
 
+def gaussian_radius(sigma: float) -> int:
+    """The half-width of scipy's Gaussian filter of ``sigma`` (its default truncation at 4 sigma)."""
+    return int(4.0 * sigma + 0.5) if sigma > 0 else 0
+
+
+def decode_margin(sigma_q: float = 1.0, min_distance: int = 2, average_sigma: float = 0.0) -> int:
+    """How far from the mask :func:`decode_maps` reads the maps: its picks are mask pixels, the peak test
+    reads the smoothed quality ``min_distance`` around them, the smoothing ``gaussian_radius(sigma_q)``
+    further, the averages ``gaussian_radius(average_sigma)`` around the picks. Decoding the maps of a
+    window that holds the mask's box widened by this margin (or reaches the map's edge) gives the same
+    grasps, shifted, as decoding the whole maps (:func:`mask_window`)."""
+    return max(min_distance + gaussian_radius(sigma_q), gaussian_radius(average_sigma) if average_sigma > 0 else 0)
+
+
+def mask_window(mask: np.ndarray, margin: int, step: int = 1) -> tuple[tuple[int, int], tuple[int, int]] | None:
+    """``((r0, r1), (c0, c1))``: the mask's box widened by ``margin`` pixels, inside the map, each side
+    then grown to a multiple of ``step`` pixels (or the map's side) and moved back inside the map where it
+    overhangs (fewer distinct window shapes: each new shape costs a convolution its set-up); None for an
+    empty mask."""
+    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+    if not len(rows):
+        return None
+
+    def span(lo: int, hi: int, n: int) -> tuple[int, int]:
+        lo, hi = max(0, lo - margin), min(n, hi + 1 + margin)
+        size = min(n, -(-(hi - lo) // step) * step)
+        lo = min(lo, n - size)
+        return lo, lo + size
+
+    h, w = mask.shape
+    return span(int(rows[0]), int(rows[-1]), h), span(int(cols[0]), int(cols[-1]), w)
+
+
+def weighted_averages(weight: np.ndarray, maps, ys: np.ndarray, xs: np.ndarray, sigma: float):
+    """At each point ``(ys[i], xs[i])``, the ``weight``-weighted Gaussian average (``sigma`` px, cut at
+    :func:`gaussian_radius`, the edge pixel repeated beyond the map) of each of ``maps``: ``G(weight * m) /
+    G(weight)``, in float64, at the points only (rather than filtering whole maps)."""
+    r = gaussian_radius(sigma)
+    t = np.arange(-r, r + 1)
+    k = np.exp(-0.5 * (t / sigma) ** 2)
+    k /= k.sum()
+    h, w = weight.shape
+    rows = np.clip(ys[:, None] + t, 0, h - 1)[:, :, None]
+    cols = np.clip(xs[:, None] + t, 0, w - 1)[:, None, :]
+    kw = (k[:, None] * k[None, :]) * weight[rows, cols].astype(np.float64)  # (K, 2r + 1, 2r + 1)
+    norm = kw.sum(axis=(1, 2)) + 1e-12
+    return tuple((kw * m[rows, cols]).sum(axis=(1, 2)) / norm for m in maps)
+
+
 def decode_maps(q: np.ndarray, cos2: np.ndarray, sin2: np.ndarray, width: np.ndarray, width_scale: float, *,
                 jaw_ratio: float = 0.5, angle_sign: int = 1, mask: np.ndarray | None = None, k: int = 1,
                 min_distance: int = 2, threshold: float | None = None, sigma_q: float = 1.0,
@@ -99,12 +148,11 @@ def decode_maps(q: np.ndarray, cos2: np.ndarray, sin2: np.ndarray, width: np.nda
     order = np.argsort(-qs[ys, xs], kind="stable")  # best first
     ys, xs = ys[order], xs[order]
     if average_sigma > 0:
-        qw = np.clip(q, 0.0, None)
-        norm = ndimage.gaussian_filter(qw, average_sigma, mode="nearest") + 1e-12
-        cos2, sin2, width = (ndimage.gaussian_filter(qw * m, average_sigma, mode="nearest") / norm
-                             for m in (cos2, sin2, width))
-    t = 0.5 * np.arctan2(sin2[ys, xs], cos2[ys, xs]) * angle_sign
-    w = np.maximum(width[ys, xs].astype(np.float64) * width_scale, 0.0)
+        c, s, wd = weighted_averages(np.clip(q, 0.0, None), (cos2, sin2, width), ys, xs, average_sigma)
+    else:
+        c, s, wd = cos2[ys, xs], sin2[ys, xs], width[ys, xs]
+    t = 0.5 * np.arctan2(s, c) * angle_sign
+    w = np.maximum(np.asarray(wd, np.float64) * width_scale, 0.0)
     theta = (np.degrees(t) + 90.0) % 180.0 - 90.0
     rects = np.stack([xs.astype(np.float64), ys.astype(np.float64), w, jaw_ratio * w, theta], axis=1)
     return rects, qs[ys, xs].astype(np.float32)

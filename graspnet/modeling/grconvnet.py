@@ -87,11 +87,133 @@ class GenerativeResnet(nn.Module):
         x = self.res5(self.res4(self.res3(self.res2(self.res1(x)))))
         x = F.relu(self.bn4(self.conv4(x)))
         x = F.relu(self.bn5(self.conv5(x)))
-        x = self.conv6(x)
+        return self._heads(self.conv6(x))
+
+    def inference(self) -> InferenceForm:
+        """This net's :class:`InferenceForm` (faster on CPU; its last layers on a window of the output)."""
+        return InferenceForm(self)
+
+    def _heads(self, x: torch.Tensor):
         if self.dropout:
             return (self.pos_output(self.dropout_pos(x)), self.cos_output(self.dropout_cos(x)),
                     self.sin_output(self.dropout_sin(x)), self.width_output(self.dropout_wid(x)))
         return self.pos_output(x), self.cos_output(x), self.sin_output(x), self.width_output(x)
+
+
+def _fold(weight: torch.Tensor, bias: torch.Tensor | None, bn: nn.BatchNorm2d, out_dim: int = 0):
+    """A conv's float64 weight and bias with the eval-mode batch norm after it folded in (``out_dim``: the
+    weight's output-channel axis, 1 for a transposed conv)."""
+    scale = bn.weight.double() / torch.sqrt(bn.running_var.double() + bn.eps)
+    shape = [1] * weight.dim()
+    shape[out_dim] = -1
+    b = bias.double() if bias is not None else torch.zeros_like(scale)
+    return weight.double() * scale.view(shape), (b - bn.running_mean.double()) * scale + bn.bias.double()
+
+
+def subpixel_weights(weight: torch.Tensor, bias: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """A 4x4 stride-2 transposed conv (weight (in, out, 4, 4)) as a 2x2 convolution to 4 x out channels
+    followed by a pixel shuffle. Output pixel ``o`` with ``o + padding = 2a + r`` takes input ``a`` with
+    tap ``r`` and input ``a - 1`` with tap ``r + 2``; phase ``(ry, rx)`` is channel ``4 co + 2 ry + rx``."""
+    cin, cout = weight.shape[:2]
+    k = torch.empty(cout, 2, 2, cin, 2, 2, dtype=weight.dtype)
+    for ry in range(2):
+        for rx in range(2):
+            for ey in range(2):
+                for ex in range(2):
+                    k[:, ry, rx, :, ey, ex] = weight[:, :, ry + 2 * (1 - ey), rx + 2 * (1 - ex)].T
+    return k.reshape(4 * cout, cin, 2, 2), bias.repeat_interleave(4)
+
+
+class InferenceForm:
+    """GR-ConvNet for inference (eval mode), rewritten for speed on CPU, and able to compute its output
+    on a window of pixels only. The same function as :meth:`GenerativeResnet.forward` in exact
+    arithmetic; in float32 the maps differ by rounding (measured: about 1e-5 on maps of magnitude 4).
+
+    - Every batch norm is folded into the conv before it (in float64, cast once).
+    - The two 4x4 stride-2 transposed convs are 2x2 convolutions to four phases and a pixel shuffle
+      (oneDNN runs them at about a quarter of the speed of a convolution of the same work).
+    - After ``conv5`` the net is linear: ``conv6`` (a stride-1 9x9 transposed conv, i.e. the convolution
+      with the flipped kernel) and the four 2x2 heads compose into one 10x10 convolution from ``c``
+      channels to the four maps, about a third of the multiply-adds of the two (16 x 4 x 100 against
+      16 x 16 x 81 + 16 x 4 x 4 a pixel at c = 16). :meth:`maps` computes it on a window of output pixels
+      from the features 10 pixels around it (zeros beyond the map, as the padding gives), so a target
+      that covers a third of its crop pays a third of this step. The bits of a pixel do not depend on
+      the window (``tests/graspnet/test_inference.py`` checks windows against the whole map).
+
+    The weights are read once, channels-last; build it again after they change (training).
+    """
+
+    def __init__(self, net: GenerativeResnet):
+        with torch.no_grad():
+            def conv(m, bn):
+                return _fold(m.weight, m.bias, bn)
+
+            def cast(w, b):
+                return w.float().contiguous(memory_format=torch.channels_last), b.float()
+
+            self.stem = [cast(*conv(net.conv1, net.bn1)), cast(*conv(net.conv2, net.bn2)),
+                         cast(*conv(net.conv3, net.bn3))]
+            self.stem_args = [(net.conv1.stride, net.conv1.padding), (net.conv2.stride, net.conv2.padding),
+                              (net.conv3.stride, net.conv3.padding)]
+            self.res = [(cast(*conv(r.conv1, r.bn1)), cast(*conv(r.conv2, r.bn2)))
+                        for r in (net.res1, net.res2, net.res3, net.res4, net.res5)]
+            self.up = []
+            for m, bn in ((net.conv4, net.bn4), (net.conv5, net.bn5)):
+                if m.kernel_size != (4, 4) or m.stride != (2, 2) or m.output_padding[0] > m.padding[0]:
+                    raise ValueError("InferenceForm needs 4x4 stride-2 transposed convs for conv4 and conv5")
+                w, b = _fold(m.weight, m.bias, bn, out_dim=1)
+                self.up.append((*cast(*subpixel_weights(w, b)), m.padding[0], m.output_padding[0]))
+            conv6 = net.conv6
+            k = conv6.kernel_size[0]
+            if conv6.stride != (1, 1) or conv6.output_padding != (0, 0):
+                raise ValueError("InferenceForm needs a stride-1 conv6")
+            heads = (net.pos_output, net.cos_output, net.sin_output, net.width_output)
+            w6 = conv6.weight.double().transpose(0, 1).flip(2, 3)  # (c out, c in, k, k) as a convolution
+            hw = torch.cat([h.weight.double() for h in heads])  # (4, c, 2, 2)
+            hk = hw.shape[-1]
+            kernel = torch.zeros(len(heads), w6.shape[1], k + hk - 1, k + hk - 1, dtype=torch.float64)
+            for dy in range(hk):
+                for dx in range(hk):
+                    kernel[:, :, dy:dy + k, dx:dx + k] += torch.einsum("oc,cikl->oikl", hw[:, :, dy, dx], w6)
+            bias = torch.cat([h.bias.double() for h in heads]) + hw.sum((2, 3)) @ conv6.bias.double()
+            # Two neighbouring columns as one: output channel 2 m + d is map m at column 2 j + d, a conv
+            # with stride 2 along x (oneDNN computes output channels in blocks of 8: 4 maps would waste half).
+            o, c, kh, kw = kernel.shape
+            pair = torch.zeros(2 * o, c, kh, kw + 1, dtype=torch.float64)
+            for d in range(2):
+                pair[d::2, :, :, d:d + kw] = kernel
+            self.kernel, self.bias = cast(pair, bias.repeat_interleave(2))
+        self.pad = k - 1 - conv6.padding[0]  # the equivalent convolution's zero padding on each side
+        self.reach = k + hk - 1  # features needed from an output pixel's row and column on
+
+    def features(self, x: torch.Tensor) -> torch.Tensor:
+        """(B, C, N, N) input -> (B, c, N + 1, N + 1): everything before ``conv6``."""
+        for (w, b), (stride, padding) in zip(self.stem, self.stem_args):
+            x = F.conv2d(x, w, b, stride, padding).relu_()
+        for (w1, b1), (w2, b2) in self.res:
+            x = F.conv2d(F.conv2d(x, w1, b1, 1, 1).relu_(), w2, b2, 1, 1) + x
+        for w, b, p, op in self.up:
+            n = 2 * x.shape[-1] - 2 * p + 2 + op  # the transposed conv's output side
+            x = F.pixel_shuffle(F.conv2d(x, w, b, 1, 1), 2)[..., p:p + n, p:p + n].relu_()
+        return x
+
+    def maps(self, features: torch.Tensor, rows: tuple[int, int], cols: tuple[int, int]) -> torch.Tensor:
+        """(B, 4, r1 - r0, c1 - c0): q, cos, sin and width on output rows ``r0:r1`` and columns ``c0:c1``.
+
+        Columns are computed in pairs from an even column (the window is widened by one where needed
+        and cut back), so a pixel's bits depend on its place in the map only, not on the window."""
+        (r0, r1), (c0, c1) = rows, cols
+        a0 = c0 - c0 % 2
+        a1 = c1 + (c1 - a0) % 2
+        n = features.shape[-1]
+        y0, y1 = r0 - self.pad, r1 - 1 - self.pad + self.reach
+        x0, x1 = a0 - self.pad, a1 - 1 - self.pad + self.reach
+        x = features[..., max(0, y0):min(n, y1), max(0, x0):min(n, x1)]
+        x = F.pad(x, (max(0, -x0), max(0, x1 - n), max(0, -y0), max(0, y1 - n)))
+        y = F.conv2d(x, self.kernel, self.bias, stride=(1, 2))  # (B, 8, h, (a1 - a0) / 2)
+        b, _, h, w = y.shape
+        y = y.view(b, 4, 2, h, w).permute(0, 1, 3, 4, 2).reshape(b, 4, h, 2 * w)
+        return y[..., c0 - a0:c1 - a0]
 
 
 def from_spec(spec) -> GenerativeResnet:
