@@ -20,19 +20,20 @@ angle, shifted by up to ``jitter`` of its side and zoomed by up to ``exp(+-zoom)
 the same frame (:meth:`graspnet.geometry.CropFrame.to_crop`) and become maps
 (:func:`graspnet.decode.draw_grasp_maps`).
 
-Labels are denser than the teacher the evaluation scores against: the training images' teacher runs the
-antipodal proposer with ``teacher_per_part`` candidates per part (the ``grasp.antipodal`` settings
-otherwise), so the labelled centres cover each part's graspable stretch instead of a few samples of it;
-held-out images keep the evaluation's teacher.
+Labels are denser than the pipeline's own: the teacher runs the antipodal proposer with
+``teacher_per_part`` candidates per part (the ``grasp.antipodal`` settings otherwise), so the labelled
+centres cover each part's graspable stretch instead of a few samples of it; the held-out images are
+scored against a teacher of ``val_teacher_per_part`` candidates (16: the evaluation's headline density).
 
 Loss: the quality map holds logits (``NetSpec.q_logits``); inside the target mask — the only place a
 grasp is ever decoded — a class-balanced binary cross-entropy (half the weight on the labelled pixels,
 half on the rest of the mask), plus smooth L1 of cos(2t), sin(2t) and width over the labelled pixels only
 (elsewhere they mean nothing). Adam, learning rate on a cosine from ``lr`` to
 ``lr / 20``. Every ``epoch_steps`` steps: validation (success of the top grasp on each held-out object,
-:func:`stages.grasp.metric.grasp_success`) and a checkpoint (model, optimiser, sampler state) written
-atomically; a killed run resumes from its last checkpoint and ends with the same weights as an
-uninterrupted one. The result is a safetensors file carrying its :class:`NetSpec`, and a model card.
+:func:`stages.grasp.metric.grasp_success`) and a checkpoint (model, optimiser, sampler state, and the
+best-validating weights so far) written atomically; a killed run resumes from its last checkpoint and
+ends with the same weights as an uninterrupted one. ``keep``: the weights written are the last step's
+(``last``) or those of the validation with the highest success (``best``; the earliest on a tie). The result is a safetensors file carrying its :class:`NetSpec`, and a model card.
 """
 
 from __future__ import annotations
@@ -71,7 +72,9 @@ class TrainConfig:
     val_fraction: float = 0.1
     max_val_objects: int = 400
     part_targets: float = 0.5
+    keep: str = "last"  # the weights written: "last" step's, or "best" validation's
     teacher_per_part: int = 16  # antipodal candidates per part for the training labels
+    val_teacher_per_part: int = 16  # and for the held-out images' (the evaluation's headline density)
     rotate: bool = True
     jitter: float = 0.1
     zoom: float = 0.15
@@ -87,7 +90,9 @@ class TrainConfig:
         require(self.threads >= 1, "threads", "must be >= 1")
         require(0.0 <= self.val_fraction < 1.0, "val_fraction", "must be in [0, 1)")
         require(0.0 <= self.part_targets <= 1.0, "part_targets", "must be in [0, 1]")
+        require(self.keep in ("last", "best"), "keep", f"must be 'last' or 'best', got {self.keep!r}")
         require(1 <= self.teacher_per_part <= 1000, "teacher_per_part", "must be in [1, 1000]")
+        require(1 <= self.val_teacher_per_part <= 1000, "val_teacher_per_part", "must be in [1, 1000]")
         require(0.0 <= self.jitter < 0.5 and 0.0 <= self.zoom < 1.0, "jitter", "jitter in [0, 0.5), zoom in [0, 1)")
         require(self.input_size % 4 == 0, "input_size", "must be divisible by 4 (grconvnet3)")
         try:
@@ -131,9 +136,10 @@ def load_dataset(shards: Path, config: TrainConfig, seed: int, antipodal, filter
         raise FileNotFoundError(f"train-grasp: no base shards in {shards} (run the pipeline first: make repro)")
     ds = Dataset(files=files)
     dense = dataclasses.replace(antipodal, per_part=config.teacher_per_part)
+    held_out = dataclasses.replace(antipodal, per_part=config.val_teacher_per_part)
     for row in shard_rows(shards, ("base",)):
         val = is_validation(row["id"], config.val_fraction)
-        t = scene_targets(row, seed, antipodal if val else dense, filter_config, with_image=keep)
+        t = scene_targets(row, seed, held_out if val else dense, filter_config, with_image=keep)
         t.objects = [o for o in t.objects if len(o.teacher)]
         if not t.objects:
             continue
@@ -206,6 +212,7 @@ def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=config.steps, eta_min=config.lr / 20)
     rng = np.random.default_rng(config.seed)
     step, history, seconds_before = 0, [], 0.0
+    best: dict = {"success": -1.0, "step": 0, "model": None}
     ckpt = Path(config.work_dir) / "last.pt"
     if ckpt.exists():
         state = torch.load(ckpt, weights_only=True)
@@ -216,6 +223,8 @@ def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule
             rng.bit_generator.state = json.loads(state["sampler"])
             step, history = int(state["step"]), json.loads(state["history"])
             seconds_before = float(state["seconds"])
+            best = {"success": float(state["best_success"]), "step": int(state["best_step"]),
+                    "model": state["best_model"]}
             log(f"train-grasp: resuming at step {step} from {ckpt}")
         else:
             log(f"train-grasp: {ckpt} is from another configuration or data; starting afresh")
@@ -245,23 +254,30 @@ def train(config: TrainConfig, seed: int, antipodal, filter_config, jaw: JawRule
                             "seconds": round(seconds, 1)})
             log(f"train-grasp: step {step}/{config.steps} loss {lv:.4f} (q {lqv:.4f}) "
                 f"val success {val['success']:.3f} on {val['objects']} objects, {seconds:.0f} s")
+            if (val["success"] or 0.0) > best["success"]:
+                best = {"success": val["success"] or 0.0, "step": step,
+                        "model": {k: v.detach().clone() for k, v in net.state_dict().items()}}
             _save_checkpoint(ckpt, {
                 "identity": identity, "model": net.state_dict(), "optimizer": opt.state_dict(),
                 "scheduler": sched.state_dict(), "sampler": json.dumps(rng.bit_generator.state),
-                "step": step, "history": json.dumps(history), "seconds": seconds})
+                "step": step, "history": json.dumps(history), "seconds": seconds,
+                "best_success": best["success"], "best_step": best["step"], "best_model": best["model"]})
     bar.close()
     record = {
         "spec": asdict(spec), "config": asdict(config), "run_seed": seed, "data": {
             "shards": str(config.shards), "files": data.files, "images": data.images, "train_images": data.train_images,
             "val_images": data.val_images, "objects": data.objects, "teacher_grasps": data.teacher_grasps,
             "categories": sorted(data.categories)},
-        "steps": step, "history": history,
+        "steps": step, "history": history, "kept": {"rule": config.keep, "step": best["step"] if config.keep == "best" else step,
+                                                   "val_success": best["success"] if config.keep == "best" else None},
         "seconds_per_step": round((time.perf_counter() - t_loop) / steps_this_run, 3) if steps_this_run else None,
         "wall_seconds": round(seconds_before + time.perf_counter() - t0, 1),
         "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
         "threads": config.threads,
     }
     out = Path(config.out)
+    if config.keep == "best" and best["model"] is not None:
+        net.load_state_dict(best["model"])
     save_weights(net, spec, out, train_categories=data.categories)
     write_json(record, out.with_suffix(".json"))
     log(f"train-grasp: wrote {out} ({out.stat().st_size / 1e6:.2f} MB)")

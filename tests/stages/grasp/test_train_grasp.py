@@ -311,3 +311,24 @@ def test_eval_grasps_warns_when_a_new_category_is_one_the_net_trained_on(tiny, c
     assert leak["categories"] == [new[0]] and leak["objects"] >= 1
     m = result["methods"]["leaky"]
     assert m["new_objects"] + leak["objects"] == m["train_categories"]["new_with_leaked_objects"] == result["objects"]["new"]
+
+
+def test_keep_best_writes_the_weights_of_the_best_validation(tiny):
+    import torch
+    from safetensors.torch import load_file
+
+    p = tiny / "params-best.yaml"
+    p.write_text((tiny / "params.yaml").read_text().replace(str(tiny / "work"), str(tiny / "work-best"))
+                 .replace("train_grasp:\n", "train_grasp:\n  keep: best\n"))
+    out = tiny / "best.safetensors"
+    assert main(["--params", str(p), "train-grasp", "--out", str(out), "--no-progress"]) == 0
+    record = json.loads(out.with_suffix(".json").read_text())
+    vals = [h["val_success"] for h in record["history"]]
+    first_best = record["history"][vals.index(max(vals))]["step"]  # the earliest of the highest
+    assert record["kept"] == {"rule": "best", "step": first_best, "val_success": max(vals)}
+    state = torch.load(tiny / "work-best" / "last.pt", weights_only=True)
+    assert state["best_step"] == first_best
+    written = load_file(out)
+    for k, v in state["best_model"].items():
+        if v.is_floating_point():
+            assert torch.equal(written[k], v.contiguous()), k
