@@ -149,7 +149,6 @@ class NetBackend:
         self.name = BACKEND_OF_ARCH[arch]
         self.model = f"{path.name}@sha256:{file_digest(path)[:12]}"
         self.spec = spec
-        self.reads_depth = "depth" in spec.inputs
         self.per_part = p.per_part
         self.predictor = p.predictor(net, spec)
 
@@ -181,15 +180,14 @@ for _arch, _backend in BACKEND_OF_ARCH.items():  # grconvnet (grconvnet3), ggcnn
     BACKENDS.register(_backend)(_net_factory(_arch))
 
 
-def scene_input(row: dict, render: dict | None, depth: bool = True) -> SceneInput:
-    """The backend's view of one ground record (and its render record, for the image and, with ``depth``,
-    the depth)."""
+def scene_input(row: dict, render: dict | None) -> SceneInput:
+    """The backend's view of one ground record (and its render record, for the image and depth)."""
     objects = [ObjectInput(o["object_index"], decode_mask(o["mask"]), tuple(o["bbox"]),
                            [(p["part_index"], decode_mask(p["mask"])) for p in o["parts"]]) for o in row["objects"]]
     image = depth = None
     if render is not None:
         image = decode_image(render["image"]["bytes"])
-        if depth and render.get("depth") is not None:
+        if render.get("depth") is not None:
             from domain.images import decode_depth_png
 
             depth = decode_depth_png(render["depth"]["bytes"])
@@ -227,10 +225,9 @@ class GraspStage(Stage):
 
     def process(self, rows: list[dict], ctx: ChunkContext) -> Iterable[dict | Reject]:
         needs_image = self.config.backend != "antipodal"
-        depth = getattr(self.backend, "reads_depth", True)  # a net that reads no depth is spared its decoding
         for row in rows:
             try:
-                scene = scene_input(row, ctx.lookup("render", row["id"]) if needs_image else None, depth)
+                scene = scene_input(row, ctx.lookup("render", row["id"]) if needs_image else None)
             except ImageDecodeError as exc:  # the ground stage checks both; a render record it never saw
                 yield Reject(row["id"], "corrupt_image", f"render record: {exc}")
                 continue
