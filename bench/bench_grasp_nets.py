@@ -43,27 +43,31 @@ def bench(device: str, repeats: int, batch: int, train_batch: int) -> None:
 
     sync = torch.cuda.synchronize if device == "cuda" else (lambda: None)
     for name, spec in NETS.items():
-        torch.manual_seed(0)
-        net = spec.build().to(device).eval()
-        x = torch.randn(batch, spec.in_channels, spec.input_size, spec.input_size, device=device)
-        with torch.inference_mode():
-            per_batch = _time(lambda: net(x), repeats, sync)
-        net.train()
-        opt = torch.optim.Adam(net.parameters(), 1e-3)
-        xt = torch.randn(train_batch, spec.in_channels, spec.input_size, spec.input_size, device=device)
-        target = torch.zeros(train_batch, 5, spec.input_size, spec.input_size, device=device)
-        target[:, 0, 40:50, 40:50] = 1.0
-        target[:, 4, 30:60, 30:60] = 1.0
+        # NCHW, and channels-last: the layout train-grasp trains in and the grasp stage's predictor runs in
+        for layout, fmt in (("nchw", torch.contiguous_format), ("channels-last", torch.channels_last)):
+            torch.manual_seed(0)
+            net = spec.build().to(device, memory_format=fmt).eval()
+            x = torch.randn(batch, spec.in_channels, spec.input_size, spec.input_size, device=device)
+            x = x.contiguous(memory_format=fmt)
+            with torch.inference_mode():
+                per_batch = _time(lambda: net(x), repeats, sync)
+            net.train()
+            opt = torch.optim.Adam(net.parameters(), 1e-3)
+            xt = torch.randn(train_batch, spec.in_channels, spec.input_size, spec.input_size, device=device)
+            xt = xt.contiguous(memory_format=fmt)
+            target = torch.zeros(train_batch, 5, spec.input_size, spec.input_size, device=device)
+            target[:, 0, 40:50, 40:50] = 1.0
+            target[:, 4, 30:60, 30:60] = 1.0
 
-        def step():
-            loss, _ = grasp_loss(net(xt), target)
-            opt.zero_grad(set_to_none=True)
-            loss.backward()
-            opt.step()
+            def step():
+                loss, _ = grasp_loss(net(xt), target)
+                opt.zero_grad(set_to_none=True)
+                loss.backward()
+                opt.step()
 
-        per_step = _time(step, max(2, repeats // 4), sync)
-        print(f"{device:4s} {name:48s} inference {batch / per_batch:8.1f} images/s (batch {batch})   "
-              f"train {per_step:7.3f} s/step (batch {train_batch})")
+            per_step = _time(step, max(2, repeats // 4), sync)
+            print(f"{device:4s} {name:48s} {layout:13s} inference {batch / per_batch:8.1f} images/s (batch {batch})   "
+                  f"train {per_step:7.3f} s/step (batch {train_batch})")
 
 
 def main() -> None:

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import glob
+import hashlib
 import json
 import os
 import shutil
@@ -64,10 +65,6 @@ sys.exit(rc)
 """
 
 
-def link_tree(src: Path, dst: Path) -> None:
-    shutil.copytree(src, dst, copy_function=lambda a, b: _link_or_copy(a, b))
-
-
 def _link_or_copy(a: str, b: str) -> None:
     try:
         os.link(a, b)
@@ -93,8 +90,6 @@ def one_run(tree: Path, data: Path, out: Path, limit: int | None) -> dict:
 
 
 def _sha(path: str) -> str:
-    import hashlib
-
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
@@ -146,13 +141,14 @@ def main(argv=None) -> int:
         data = scratch / "data"
         data.mkdir()
         for stage in ("ground", "render"):
-            link_tree(args.data / stage, data / stage)
+            shutil.copytree(args.data / stage, data / stage, copy_function=_link_or_copy)
         trees = {"reference": ref_tree, "this tree": ROOT}
         runs: dict[str, list[dict]] = {k: [] for k in trees}
         for _ in range(args.repeats):
             for name, tree in trees.items():
                 runs[name].append(one_run(tree, data, scratch / f"out-{name.replace(' ', '-')}", args.limit))
-        n = sum(1 for _ in load_grasps(scratch / "out-reference"))
+        ref_grasps = load_grasps(scratch / "out-reference")
+        n = len(ref_grasps)
         print(f"grasp stage, 1 worker, {n} scenes of {args.data}, {args.repeats} rounds taking turns; "
               f"reference {args.reference}")
         med = {}
@@ -166,7 +162,7 @@ def main(argv=None) -> int:
                   f"{n / med[name]:6.2f} images/s; setup {statistics.median(r['setup'] for r in rs):5.2f} s; "
                   f"stage {statistics.median(r['stage'] for r in rs):7.2f} s; same bytes every round: {same}")
         print(f"  speed-up of the per-chunk work: {med['reference'] / med['this tree']:.2f}x")
-        agree = label_agreement(load_grasps(scratch / "out-reference"), load_grasps(scratch / "out-this-tree"))
+        agree = label_agreement(ref_grasps, load_grasps(scratch / "out-this-tree"))
         print(f"  labels: {agree['same_pixel']} of {agree['grasps']} grasps at the same pixel, part and rank "
               f"({agree['same_pixel'] / max(agree['grasps'], 1):.5f}); over those the largest differences: "
               f"angle {agree['theta']:.2e} deg, opening {agree['w']:.2e} px, score {agree['score']:.2e}")

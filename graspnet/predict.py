@@ -100,8 +100,8 @@ class NetPredictor:
     A net with an ``inference()`` form (GR-ConvNet: :class:`graspnet.modeling.grconvnet.InferenceForm`)
     runs in that form and computes, for each target, its last layers only on the window the decoder
     reads (the target's box and :func:`graspnet.decode.decode_margin` around it), which gives the same
-    grasps as decoding whole maps of that form. The parts of one object share their crop: its image, depth and part-map planes are
-    cut once, and only the target plane changes.
+    grasps as decoding whole maps of that form. The parts of one object share their crop: its image,
+    depth and part-map planes are cut once, and only the target plane changes.
     """
 
     def __init__(self, net, spec: NetSpec, jaw: JawRule = JawRule(), sigma_q: float = 1.0, min_distance: int = 2,

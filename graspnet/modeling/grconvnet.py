@@ -145,17 +145,14 @@ class InferenceForm:
 
     def __init__(self, net: GenerativeResnet):
         with torch.no_grad():
-            def conv(m, bn):
-                return _fold(m.weight, m.bias, bn)
-
             def cast(w, b):
                 return w.float().contiguous(memory_format=torch.channels_last), b.float()
 
-            self.stem = [cast(*conv(net.conv1, net.bn1)), cast(*conv(net.conv2, net.bn2)),
-                         cast(*conv(net.conv3, net.bn3))]
+            self.stem = [cast(*_fold(m.weight, m.bias, bn)) for m, bn in
+                         ((net.conv1, net.bn1), (net.conv2, net.bn2), (net.conv3, net.bn3))]
             self.stem_args = [(net.conv1.stride, net.conv1.padding), (net.conv2.stride, net.conv2.padding),
                               (net.conv3.stride, net.conv3.padding)]
-            self.res = [(cast(*conv(r.conv1, r.bn1)), cast(*conv(r.conv2, r.bn2)))
+            self.res = [tuple(cast(*_fold(conv.weight, conv.bias, bn)) for conv, bn in ((r.conv1, r.bn1), (r.conv2, r.bn2)))
                         for r in (net.res1, net.res2, net.res3, net.res4, net.res5)]
             self.up = []
             for m, bn in ((net.conv4, net.bn4), (net.conv5, net.bn5)):

@@ -4,6 +4,7 @@ gone soon after it, and no run takes the data directory while a process of the p
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -156,7 +157,10 @@ HOLD_AND_FORK = textwrap.dedent("""
 """)
 
 
-def test_no_run_takes_the_workspace_while_a_process_of_the_killed_one_lives(tmp_path):
+@contextlib.contextmanager
+def _killed_holder(tmp_path):
+    """A run holding ``tmp_path / "data"`` with a forked child, SIGKILLed: yields (data, its pid, the child's
+    pid, still alive and holding the lock); the whole group is killed afterwards."""
     data, ready = tmp_path / "data", tmp_path / "ready"
     proc = subprocess.Popen([sys.executable, "-c", HOLD_AND_FORK, str(data), str(ready)], cwd=ROOT,
                             start_new_session=True)
@@ -165,43 +169,35 @@ def test_no_run_takes_the_workspace_while_a_process_of_the_killed_one_lives(tmp_
         (child,) = [p for p in lock_holders(data / ".lock") if p != proc.pid]
         proc.kill()
         proc.wait()
+        yield data, proc.pid, child
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        proc.wait()
+
+
+def test_no_run_takes_the_workspace_while_a_process_of_the_killed_one_lives(tmp_path):
+    with _killed_holder(tmp_path) as (data, pid, child):
         t0 = time.monotonic()
         with pytest.raises(WorkspaceBusy) as busy:
             with workspace_lock(data, "rerun", grace_s=0.5, poll_s=0.05):
                 pass
         assert time.monotonic() - t0 >= 0.5  # it gave the killed run's processes the grace to go first
         msg = str(busy.value)
-        assert f"pid {proc.pid} (python -m pipeline run grasp" in msg and "has ended" in msg
+        assert f"pid {pid} (python -m pipeline run grasp" in msg and "has ended" in msg
         assert f"pids {child}" in msg and "--wait" in msg
         os.kill(child, signal.SIGKILL)
         _wait_until(lambda: not running(child), 20, "the child did not die")
         with workspace_lock(data, "rerun", grace_s=0.0):
             pass
-    finally:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        proc.wait()
 
 
 def test_a_killed_runs_last_process_going_within_the_grace_lets_the_rerun_in(tmp_path):
     """What a rerun right after a kill meets: the workers are still exiting. It waits for them, not fails."""
-    data, ready = tmp_path / "data", tmp_path / "ready"
-    proc = subprocess.Popen([sys.executable, "-c", HOLD_AND_FORK, str(data), str(ready)], cwd=ROOT,
-                            start_new_session=True)
-    try:
-        _wait_until(lambda: ready.exists() or proc.poll() is not None, 60, "the holder did not start")
-        (child,) = [p for p in lock_holders(data / ".lock") if p != proc.pid]
-        proc.kill()
-        proc.wait()
+    with _killed_holder(tmp_path) as (data, _, child):
         threading.Timer(0.4, os.kill, (child, signal.SIGKILL)).start()
         with workspace_lock(data, "rerun", grace_s=30.0, poll_s=0.05) as path:
             assert not running(child)
             assert path.read_text().startswith(f"pid {os.getpid()} (rerun")
-    finally:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        proc.wait()
