@@ -2,8 +2,10 @@
 
 Scores with :mod:`stages.grasp.evaluation` (target given, teacher grasps from the true masks) on the
 shards the shard stage wrote, for each weights file in ``evaluate.weights`` (run with the grasp stage's
-``grasp.net`` decode and jaw settings) and, with ``evaluate.baselines``, the minimum-area-rectangle and
-antipodal baselines, the pipeline's labeller and the ceiling (a second teacher draw). The teacher uses
+``grasp.net`` decode and jaw settings), each net also as the pipeline labels with it (``<net>+filter``: its
+peaks on every part, then the filter stage's T~ and cleaning, the best-T~ positive an object) and, with
+``evaluate.baselines``, the minimum-area-rectangle and antipodal baselines, the pipeline's labeller and the
+ceiling (a second teacher draw). The teacher uses
 the ``grasp.antipodal`` and ``filter`` sections, as the grasp and filter stages do. A net's new figure
 is over the categories its weights say it never trained on; the stage warns (and the result lists,
 ``leaked_categories``) when new-side categories are among them. Per-category figures need
@@ -82,7 +84,7 @@ def run_evaluation(shards: Path, weights, seed: int, grasp_config, filter_config
     from stages.grasp.evaluation import evaluate, load_methods, net_categories
 
     paths = _weights(weights)
-    methods = load_methods(paths, grasp_config, seed, baselines)
+    methods = load_methods(paths, grasp_config, seed, baselines, filter_config)
     rows = chain.from_iterable(islice(shard_rows(Path(shards), [s]), max_images) for s in splits)
     if limit is not None:
         rows = islice(rows, limit)
@@ -168,7 +170,7 @@ class EvaluateStage(SinkStage):
         from stages.grasp.evaluation import load_methods
 
         self.methods = load_methods(_weights(self.config.weights), self.sections["grasp"], self.run.seed,
-                                    self.config.baselines)
+                                    self.config.baselines, self.sections["filter"])
 
     def plan(self, ctx: SinkContext) -> list[EvaluateTask]:
         from pipeline.runner import sink_record
@@ -185,7 +187,7 @@ class EvaluateStage(SinkStage):
         c = self.config
         paths = _weights(c.weights)
         merged = Tallies.empty(densities_of(self.sections["grasp"].antipodal, c.teacher_per_part),
-                               method_names(paths, c.baselines))  # load_methods' names
+                               method_names(paths, c.baselines, filtered=True))  # load_methods' names
         for r in records:
             merged.merge(r["tallies"])
         result = {**summarize(merged, net_categories(paths), c.min_category_objects),

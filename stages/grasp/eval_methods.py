@@ -4,6 +4,12 @@ each object of a scene, the object given.
 - a **net** (any safetensors with a NetSpec): the best grasp of its quality map inside the object's mask,
   on a crop around the object, decoded with the grasp stage's ``grasp.net`` settings (smoothing, peak
   averaging, jaw rule: :meth:`stages.grasp.NetParams.predictor`); named after its file;
+- ``<net>+filter``, given the filter settings: the net as the pipeline labels with it, the grasp stage's
+  ``grasp.net.per_part`` peaks on each part (part targets, as the grasp stage asks), then the filter
+  stage's T~ and cleaning on the row's masks; it offers the object's best-T~ positive
+  (:func:`best_label`, the labeller's rule), so it scores the grasp a training repository reads first
+  from shards this net labelled. The net proposes, the filter vetoes: it scores the labels, not the net
+  alone;
 - ``min_area_rect``: across the short side of the object mask's minimum-area rectangle, at its centre
   (:func:`stages.grasp.baselines.min_area_rect_grasp`);
 - ``antipodal``: the antipodal proposer as the grasp stage runs it (its generators, ``grasp.antipodal``),
@@ -42,6 +48,8 @@ from stages.grasp.teacher import SceneTargets, TargetObject, scene_targets
 Method = Callable[[SceneTargets], list[tuple[np.ndarray | None, float | None]]]
 
 LABELLER = "labeller"
+_KEYS = ("object_index", "part_index", "cx", "cy", "w", "h", "theta")
+FILTERED = "+filter"  # suffix of a net's row as the pipeline labels with it: its part peaks, then the filter
 CEILING = "ceiling"
 CEILING_STREAM = "teacher_redraw"  # the second teacher draw's generators: rng_for(seed, id, this, object, part)
 GRASP_STREAM = "grasp"  # the grasp stage's generators (its stage name)
@@ -52,6 +60,38 @@ def net_method(predictor) -> Method:
     def run(scene: SceneTargets):
         preds = predictor.predict(scene.image, scene.depth_mm, [o.target() for o in scene.objects], k=1)
         return [(r[0], float(s[0])) if len(r) else (None, None) for r, s in preds]
+
+    return run
+
+
+def net_labeller_method(predictor, per_part: int, filter_config) -> Method:
+    """The net as the pipeline labels with it (module doc, ``<net>+filter``): ``per_part`` peaks on each part
+    of each object, scored by the filter (``filter_config``) on ``scene.masks``; each object offers its
+    best-T~ positive (none: no grasp), with the net's quality for that grasp as the confidence."""
+    from stages.filter import score_grasps
+
+    def run(scene: SceneTargets):
+        keys, targets = [], []
+        for o in scene.objects:
+            for p in o.parts:
+                keys.append((o.object_index, p.part_index))
+                targets.append(o.target(p))
+        preds = predictor.predict(scene.image, scene.depth_mm, targets, k=per_part) if targets else []
+        candidates, quality = [], []
+        for (i, j), (rects, scores) in zip(keys, preds):
+            for r, q in zip(np.asarray(rects, np.float64).tolist(), np.asarray(scores, np.float64).tolist()):
+                candidates.append(dict(zip(("cx", "cy", "w", "h", "theta"), r), object_index=i, part_index=j))
+                quality.append(q)
+        scored, _ = score_grasps(candidates, scene.masks, filter_config.boundary, filter_config)
+        left = iter(range(len(candidates)))  # scored rows are the candidates in order, less those it left out
+        best: dict[int, tuple[float, np.ndarray, float]] = {}  # object -> (T~, grasp, the net's quality)
+        for g in scored:
+            n = next(k for k in left if all(candidates[k][c] == g[c] for c in _KEYS))
+            i = g["object_index"]
+            if g["positive"] and (i not in best or g["torque"] > best[i][0]):
+                best[i] = (g["torque"], np.array([g[c] for c in _KEYS[2:]]), quality[n])
+        return [(best[o.object_index][1], best[o.object_index][2]) if o.object_index in best else (None, None)
+                for o in scene.objects]
 
     return run
 
@@ -112,29 +152,34 @@ def best_label(obj: TargetObject) -> np.ndarray | None:
     return grasps[int(np.argmax(torque))]
 
 
-def method_names(weights: Iterable[str | Path], baselines: bool = True) -> list[str]:
-    """The methods' names in their order: one a weights file (its stem), then :data:`BASELINES`.
-    ValueError when two share a name."""
-    names = [Path(w).stem for w in weights] + (list(BASELINES) if baselines else [])
+def method_names(weights: Iterable[str | Path], baselines: bool = True, filtered: bool = False) -> list[str]:
+    """The methods' names in their order: one a weights file (its stem), with ``filtered`` followed by its
+    ``<stem>+filter`` row, then :data:`BASELINES`. ValueError when two share a name."""
+    names = [n for w in weights for n in ((Path(w).stem, Path(w).stem + FILTERED) if filtered else (Path(w).stem,))]
+    names += list(BASELINES) if baselines else []
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
         raise ValueError(f"two methods would be named {', '.join(twice)}: rename a weights file")
     return names
 
 
-def load_methods(weights: Iterable[str | Path], grasp_config, seed: int,
-                 baselines: bool = True) -> dict[str, Method | LabelDraw]:
+def load_methods(weights: Iterable[str | Path], grasp_config, seed: int, baselines: bool = True,
+                 filter_config=None) -> dict[str, Method | LabelDraw]:
     """Methods for the evaluation, named by :func:`method_names`: each weights file as the grasp stage
-    would run it (``grasp_config.net``'s decode and jaw settings), then, with ``baselines``, the two
-    baselines, the labeller and the ceiling (``grasp_config.antipodal``: the grasp stage's proposer)."""
+    would run it (``grasp_config.net``'s decode and jaw settings), and with ``filter_config`` also as the
+    pipeline labels with it (its ``+filter`` row); then, with ``baselines``, the two baselines, the
+    labeller and the ceiling (``grasp_config.antipodal``: the grasp stage's proposer)."""
     from graspnet.weights import load_net
 
     weights = [Path(w) for w in weights]
-    names = method_names(weights, baselines)
+    method_names(weights, baselines, filter_config is not None)  # refuses two rows of one name
     methods: dict[str, Method | LabelDraw] = {}
-    for name, w in zip(names, weights):
+    for w in weights:
         net, spec = load_net(w)
-        methods[name] = net_method(grasp_config.net.predictor(net, spec))
+        predictor = grasp_config.net.predictor(net, spec)
+        methods[w.stem] = net_method(predictor)
+        if filter_config is not None:
+            methods[w.stem + FILTERED] = net_labeller_method(predictor, grasp_config.net.per_part, filter_config)
     if baselines:
         a = grasp_config.antipodal
         methods["min_area_rect"] = min_area_rect_method(a)
@@ -149,5 +194,7 @@ def net_categories(weights: Iterable[str | Path]) -> dict[str, frozenset[str] | 
     (``graspgen.train_categories``, :mod:`graspnet.header`)."""
     from graspnet.header import train_categories
 
-    weights = [Path(w) for w in weights]
-    return {name: train_categories(w) for name, w in zip(method_names(weights, False), weights)}
+    out = {}
+    for w in map(Path, weights):
+        out[w.stem] = out[w.stem + FILTERED] = train_categories(w)
+    return out

@@ -63,6 +63,7 @@ class SceneTargets:
     image: np.ndarray | None  # (H, W, 3) uint8 RGB
     depth_mm: np.ndarray | None  # (H, W) float32 millimetres (0 = missing), when the shard has depth
     objects: list[TargetObject]
+    masks: object = None  # the row's stages.filter.SceneMasks: every object and part, for the filter's checks
 
 
 def scene_targets(row: dict, seed: int, antipodal: AntipodalParams, filter_config, with_image: bool = True,
@@ -99,4 +100,4 @@ def scene_targets(row: dict, seed: int, antipodal: AntipodalParams, filter_confi
         from domain.images import decode_depth_png
 
         depth = decode_depth_png(row["depth"]["bytes"])
-    return SceneTargets(row["id"], row["split"], image, depth, objects)
+    return SceneTargets(row["id"], row["split"], image, depth, objects, masks)

@@ -221,7 +221,49 @@ def test_the_evaluation_decodes_a_net_with_the_grasp_stages_jaw_rule(tmp_path):
     scene = scene_targets(_bars(1)[0], 1, AntipodalParams(), FilterConfig())
     for ratio, lo, hi in ((0.5, 4.0, 40.0), (0.1, 1.0, 2.0)):
         config = GraspConfig(net=NetParams(jaw_ratio=ratio, min_jaw=lo, max_jaw=hi))
-        methods = load_methods([path], config, 1, baselines=False)
+        methods = load_methods([path], config, 1, baselines=False, filter_config=FilterConfig())
+        assert list(methods) == ["tiny", "tiny+filter"]
         for g, _ in methods["tiny"](scene):
             assert g[3] == pytest.approx(min(max(ratio * g[2], lo), hi))
     assert lo <= g[3] <= hi <= 2.0  # the second rule, not the default one
+
+
+class _Proposals:
+    """A predictor stand-in: for each target, the grasps (cx, cy, w, quality) given for the object whose
+    mask (by its area) the target is, each closing along y (theta 90, h = w / 2)."""
+
+    def __init__(self, by_area):
+        self.by_area, self.asked = by_area, []
+
+    def predict(self, image, depth, targets, k):
+        self.asked.append(k)
+        out = []
+        for t in targets:
+            proposals = self.by_area[int(t.mask.sum())]
+            rects = np.array([[cx, cy, w, w / 2, 90.0] for cx, cy, w, _ in proposals], np.float64).reshape(-1, 5)
+            out.append((rects, np.array([q for *_, q in proposals], np.float64)))
+        return out
+
+
+def test_the_net_as_the_pipeline_labels_offers_its_best_torque_clean_grasp_not_its_most_confident():
+    """The bar and block of the labeller test above: T~ = 2 / |cx - 47.5| for a grasp closing along y at
+    column cx (w 11.6), and the jaws land on the block for cx in about (36.9, 59.1). The net's most
+    confident grasp (cx 47.5) is blocked; of the clean ones the filter offers the one nearest column 47.5
+    (cx 33, T~ 2 / 14.5), not the net's next most confident (cx 30). The block's one grasp (across its 6
+    rows at row 38.5, w 9.2) puts its lower jaw on the bar (rows 43.1-47.1), so the block gets none."""
+    from stages.grasp.eval_methods import net_labeller_method
+    from stages.grasp.teacher import scene_targets
+
+    bar, block = _bar((44, 52), (18, 78)), _bar((36, 42), (40, 57))
+    row = _row("blocked", [_obj(0, "knife", "knife", "base", bar), _obj(1, "box", "box", "new", block)])
+    scene = scene_targets(row, 9, AntipodalParams(), FilterConfig())
+    across = [(cx, 47.5, 11.6, q) for cx, q in ((47.5, 0.9), (30.0, 0.8), (70.0, 0.7), (33.0, 0.5))]
+    net = _Proposals({int(bar.sum()): across, int(block.sum()): [(45.0, 38.5, 9.2, 0.6)]})
+    (g, confidence), (none, no_confidence) = net_labeller_method(net, 6, FilterConfig())(scene)
+    assert net.asked == [6]  # the grasp stage's peaks a part
+    assert g[0] == pytest.approx(33.0) and confidence == pytest.approx(0.5)
+    assert none is None and no_confidence is None
+    # the filter sees every object of the row: with the knife alone the most confident grasp is clean
+    alone = scene_targets(_row("blocked", [row["objects"][0]]), 9, AntipodalParams(), FilterConfig())
+    (g, confidence), = net_labeller_method(net, 6, FilterConfig())(alone)
+    assert g[0] == pytest.approx(47.5) and confidence == pytest.approx(0.9)

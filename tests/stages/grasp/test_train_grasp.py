@@ -162,11 +162,11 @@ def test_eval_grasps_command_prints_every_method(tiny, capsys):
                "--json", str(out_json), "--no-progress"])
     assert rc == 0
     text = capsys.readouterr().out
-    for name in ("a", "min_area_rect", "antipodal", "labeller", "ceiling"):
+    for name in ("a", "a+filter", "min_area_rect", "antipodal", "labeller", "ceiling"):
         assert sum(line.strip().startswith(name + " ") for line in text.splitlines()) == 2, text  # two teachers
     assert "teacher: 16 antipodal candidates per part, cleaned (headline)" in text
     result = json.loads(out_json.read_text())
-    assert set(result["methods"]) == {"a", "min_area_rect", "antipodal", "labeller", "ceiling"}
+    assert set(result["methods"]) == {"a", "a+filter", "min_area_rect", "antipodal", "labeller", "ceiling"}
     assert set(result["by_teacher"]) == {"16", "6"} and result["teacher_per_part"] == 16
     assert result["methods"] == result["by_teacher"]["16"]["methods"]
     for r in result["methods"].values():
@@ -175,6 +175,7 @@ def test_eval_grasps_command_prints_every_method(tiny, capsys):
         for k in ("base", "new", "H", "scene"):  # every rate with its interval around it
             assert r[k] is None or r[f"{k}_ci"][0] <= r[k] <= r[f"{k}_ci"][1]
     assert result["methods"]["a"]["train_categories"]["known"] and result["unchecked_nets"] == []
+    assert result["methods"]["a+filter"]["train_categories"] == result["methods"]["a"]["train_categories"]
     assert main(["--params", str(tiny / "params.yaml"), "eval-grasps", "--weights", str(tiny / "nope.safetensors")]) == 1
 
 
