@@ -42,9 +42,12 @@ bit, do not depend on the chunk size, the workers or the executor), as tasks the
    dropped). O(N + pairs) time and memory.
 
 Exactness: the rule is applied exactly to the retrieved pairs; the clusters only group the work. A
-near-duplicate pair is missed only if its pooled cosine is below the gate (pairs of template scenes above
-F1 0.85 were measured at pooled cosine >= 0.83; the gate is 0.75) or if more than ``candidates`` earlier
-scenes are closer. ``bench/bench_dedup.py`` measures recall and precision against the previous
+near-duplicate pair is missed only if its pooled cosine is below the gate or if more than ``candidates``
+earlier scenes are closer. On 100,000 template scenes (``bench/bench_dedup.py``'s, 10% planted
+near-copies) the 11,501 retrieved pairs above F1 0.85 had pooled cosines from 0.755 up (0.1% of them
+below 0.785, 1% below 0.840), so the 0.75 gate sits just under the lowest: raising it to 0.77 would have
+cost 2 of the 9,317 drops and a third of step 3's encodings, to 0.80 20 drops (an ad-hoc count from
+that run's scored pairs). ``bench/bench_dedup.py`` measures recall and precision against the previous
 implementation (top-16 earlier kept scenes, no gate) and against all pairs. ``gate = -1, candidates = 0``
 scores every earlier scene: the all-pairs rule itself, O(N^2) pairs.
 
