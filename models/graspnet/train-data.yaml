@@ -109,8 +109,8 @@ train_grasp:            # python -m pipeline --params models/graspnet/train-data
   shards: data/train/shards
   out: models/graspnet/graspnet.safetensors
   work_dir: data/train_grasp
-  steps: 1800
-  epoch_steps: 100
+  steps: 1200
+  epoch_steps: 200
   batch_size: 32
   lr: 0.001
   seed: 0

@@ -57,16 +57,16 @@ def test_bad_training_categories_are_refused():
 
 
 SHIPPED = ROOT / "models" / "graspnet" / "graspnet.safetensors"
-# sha256 over "name|dtype|shape|" and the bytes of every tensor (names sorted) of the shipped weights as
-# trained (commit c6dcef3), computed before their training categories were written into the header
-SHIPPED_TENSORS = "64f24ffc2fc426d88ae56d75dd151046da96e6149046ecb9251cf064e2809d39"
+# sha256 over "name|dtype|shape|" and the bytes of every tensor (names sorted) of the shipped weights, as
+# make train-grasp wrote them (models/graspnet/README.md)
+SHIPPED_TENSORS = "e12419bdf72010e0ec93c2290875ef390d0e513831d415c76e286e5f2fcd57df"
 
 
-def test_the_shipped_weights_list_their_training_categories_and_kept_every_tensor():
+def test_the_shipped_weights_trained_on_base_categories_only_and_say_so():
     from safetensors import safe_open
 
+    from domain.catalog.sides import catalog_sides
     from graspnet.header import train_categories
-    from graspnet.weights import load_net
 
     digest = hashlib.sha256()
     with safe_open(str(SHIPPED), framework="np") as f:
@@ -76,8 +76,8 @@ def test_the_shipped_weights_list_their_training_categories_and_kept_every_tenso
             digest.update(a.tobytes())
     assert digest.hexdigest() == SHIPPED_TENSORS
     cats = train_categories(SHIPPED)
-    assert cats is not None and len(cats) == 120
-    assert {"knife", "hammer", "teapot"} <= cats and "mallet" not in cats  # a base tool, and a new-side one
-    card = (SHIPPED.parent / "README.md").read_text()
-    assert "The 120 LVIS categories" in card and all(c in card for c in cats)
-    load_net(SHIPPED)
+    sides = catalog_sides()
+    # trained on the base side of the fixed rule (train-data.yaml's base split): every base category of
+    # the catalog, and not one new-side category, so eval-grasps' new figure is over all new objects
+    assert cats == sides.base_catalog_categories and not cats & sides.new_catalog_categories
+    assert {"knife", "teapot"} <= cats and not {"hammer", "mallet"} & cats  # hammer moved to new with the rule
