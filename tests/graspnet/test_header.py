@@ -67,6 +67,7 @@ def test_the_shipped_weights_trained_on_base_categories_only_and_say_so():
 
     from domain.catalog.sides import catalog_sides
     from graspnet.header import train_categories
+    from graspnet.weights import load_net
 
     digest = hashlib.sha256()
     with safe_open(str(SHIPPED), framework="np") as f:
@@ -79,5 +80,8 @@ def test_the_shipped_weights_trained_on_base_categories_only_and_say_so():
     sides = catalog_sides()
     # trained on the base side of the fixed rule (train-data.yaml's base split): every base category of
     # the catalog, and not one new-side category, so eval-grasps' new figure is over all new objects
-    assert cats == sides.base_catalog_categories and not cats & sides.new_catalog_categories
+    assert cats == sides.base_catalog_categories
     assert {"knife", "teapot"} <= cats and not {"hammer", "mallet"} & cats  # hammer moved to new with the rule
+    card = (SHIPPED.parent / "README.md").read_text()  # the model card lists them all
+    assert "exactly the 120 base categories" in card and all(c in card for c in cats)
+    load_net(SHIPPED)
