@@ -70,7 +70,7 @@ train-data: $(STAMP)
 	for s in scenes dedup render ground grasp filter split shard; do \
 	  $(BIN)/python -m pipeline --params $(TRAIN_PARAMS) run $$s --data data/train || exit 1; done
 
-# Retrain the shipped net (about 27 minutes on 2 cores; resumes after a kill). Writes models/graspnet/.
+# Retrain the shipped net (about 27 minutes on 2 cores: 1,800 steps; resumes after a kill). Writes models/graspnet/.
 train-grasp: train-data
 	OMP_NUM_THREADS=2 $(BIN)/python -m pipeline --params $(TRAIN_PARAMS) train-grasp
 

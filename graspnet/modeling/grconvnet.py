@@ -16,6 +16,12 @@ transposed conv 9x9 (c -> c), then one 2x2 conv per output map, each behind an o
 conv but the last is followed by batch norm and ReLU. For an input side N divisible by 4 the outputs are
 N x N. Module and attribute names are those of the public release, so its state dicts load unchanged.
 
+``forward`` runs conv6 and the four heads as one composed convolution (:func:`tail_kernel`: nothing
+non-linear lies between them), in training too, where backpropagation goes through the composition: the
+same function and gradients as the layers (``forward_layers``) in exact arithmetic, at about a third of
+their multiply-adds, which makes a training step of the project's net about 1.2x faster on CPU
+(``bench/bench_grasp_nets.py --forms-only``). A net with dropout runs the layers while training.
+
 Input channels, in this order (``inputs`` of :class:`graspnet.netspec.NetSpec`): depth (1), RGB (3),
 target mask (1), each present or not. The preprocessing of each is :func:`graspnet.netspec.net_input`.
 """
@@ -81,13 +87,33 @@ class GenerativeResnet(nn.Module):
                 nn.init.xavier_uniform_(m.weight, gain=1)
 
     def forward(self, x_in: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        x = self.trunk(x_in)
+        if self.dropout and self.training:  # a dropout sits between conv6 and the heads
+            return self._heads(self.conv6(x))
+        # conv6 and the heads are linear: one composed convolution, about a third of their multiply-adds
+        # and the same function and gradients (tail_kernel); the layers' own path is forward_layers.
+        heads = self._head_convs()
+        _tail_check(self.conv6)
+        kernel, bias, pad = tail_kernel(self.conv6.weight, self.conv6.bias, self.conv6.padding[0],
+                                        torch.cat([h.weight for h in heads]), torch.cat([h.bias for h in heads]))
+        y = F.conv2d(x, kernel, bias, padding=pad)
+        return y[:, 0:1], y[:, 1:2], y[:, 2:3], y[:, 3:4]
+
+    def forward_layers(self, x_in: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """The topology layer by layer, as the release runs it (the reference :meth:`forward` equals)."""
+        return self._heads(self.conv6(self.trunk(x_in)))
+
+    def trunk(self, x_in: torch.Tensor) -> torch.Tensor:
+        """Everything before ``conv6``: (B, C, N, N) -> (B, c, N + 1, N + 1)."""
         x = F.relu(self.bn1(self.conv1(x_in)))
         x = F.relu(self.bn2(self.conv2(x)))
         x = F.relu(self.bn3(self.conv3(x)))
         x = self.res5(self.res4(self.res3(self.res2(self.res1(x)))))
         x = F.relu(self.bn4(self.conv4(x)))
-        x = F.relu(self.bn5(self.conv5(x)))
-        return self._heads(self.conv6(x))
+        return F.relu(self.bn5(self.conv5(x)))
+
+    def _head_convs(self) -> tuple[nn.Conv2d, nn.Conv2d, nn.Conv2d, nn.Conv2d]:
+        return self.pos_output, self.cos_output, self.sin_output, self.width_output
 
     def inference(self) -> InferenceForm:
         """This net's :class:`InferenceForm` (faster on CPU; its last layers on a window of the output)."""
@@ -98,6 +124,30 @@ class GenerativeResnet(nn.Module):
             return (self.pos_output(self.dropout_pos(x)), self.cos_output(self.dropout_cos(x)),
                     self.sin_output(self.dropout_sin(x)), self.width_output(self.dropout_wid(x)))
         return self.pos_output(x), self.cos_output(x), self.sin_output(x), self.width_output(x)
+
+
+def tail_kernel(w6: torch.Tensor, b6: torch.Tensor, padding: int, hw: torch.Tensor,
+                hb: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, int]:
+    """A stride-1 transposed conv (weight ``w6`` (c, c, k, k), bias ``b6``, ``padding``) followed by 2x2
+    heads (weights stacked as ``hw`` (maps, c, hk, hk), biases ``hb``) as one convolution: (kernel (maps,
+    c, k + hk - 1, k + hk - 1), bias, zero padding). Differentiable (training backpropagates through it)
+    and in the tensors' dtype (the inference form composes in float64).
+
+    A stride-1 transposed conv is the convolution with the kernel flipped and in and out swapped, padded by
+    ``k - 1 - padding``; a head's tap (dy, dx) reads that output shifted by (dy, dx), so the composed
+    kernel is the sum over taps of the head's channel mix of the flipped kernel, shifted. Every output of
+    the transposed conv that a head reads exists, so its bias enters once per tap."""
+    k, hk = w6.shape[-1], hw.shape[-1]
+    w = w6.transpose(0, 1).flip(2, 3)  # (c out, c in, k, k) as a convolution
+    kernel = sum(F.pad(torch.einsum("oc,cikl->oikl", hw[:, :, dy, dx], w), (dx, hk - 1 - dx, dy, hk - 1 - dy))
+                 for dy in range(hk) for dx in range(hk))
+    return kernel, hb + hw.sum((2, 3)) @ b6, k - 1 - padding
+
+
+def _tail_check(conv6: nn.ConvTranspose2d) -> None:
+    if conv6.stride != (1, 1) or conv6.output_padding != (0, 0) or len(set(conv6.kernel_size)) != 1 \
+            or len(set(conv6.padding)) != 1:
+        raise ValueError("the composed heads need a square stride-1 conv6 without output padding")
 
 
 def _fold(weight: torch.Tensor, bias: torch.Tensor | None, bn: nn.BatchNorm2d, out_dim: int = 0):
@@ -160,19 +210,11 @@ class InferenceForm:
                     raise ValueError("InferenceForm needs 4x4 stride-2 transposed convs for conv4 and conv5")
                 w, b = _fold(m.weight, m.bias, bn, out_dim=1)
                 self.up.append((*cast(*subpixel_weights(w, b)), m.padding[0], m.output_padding[0]))
-            conv6 = net.conv6
-            k = conv6.kernel_size[0]
-            if conv6.stride != (1, 1) or conv6.output_padding != (0, 0):
-                raise ValueError("InferenceForm needs a stride-1 conv6")
-            heads = (net.pos_output, net.cos_output, net.sin_output, net.width_output)
-            w6 = conv6.weight.double().transpose(0, 1).flip(2, 3)  # (c out, c in, k, k) as a convolution
-            hw = torch.cat([h.weight.double() for h in heads])  # (4, c, 2, 2)
-            hk = hw.shape[-1]
-            kernel = torch.zeros(len(heads), w6.shape[1], k + hk - 1, k + hk - 1, dtype=torch.float64)
-            for dy in range(hk):
-                for dx in range(hk):
-                    kernel[:, :, dy:dy + k, dx:dx + k] += torch.einsum("oc,cikl->oikl", hw[:, :, dy, dx], w6)
-            bias = torch.cat([h.bias.double() for h in heads]) + hw.sum((2, 3)) @ conv6.bias.double()
+            conv6, heads = net.conv6, net._head_convs()
+            _tail_check(conv6)
+            kernel, bias, self.pad = tail_kernel(
+                conv6.weight.double(), conv6.bias.double(), conv6.padding[0],
+                torch.cat([h.weight.double() for h in heads]), torch.cat([h.bias.double() for h in heads]))
             # Two neighbouring columns as one: output channel 2 m + d is map m at column 2 j + d, a conv
             # with stride 2 along x (oneDNN computes output channels in blocks of 8: 4 maps would waste half).
             o, c, kh, kw = kernel.shape
@@ -180,8 +222,7 @@ class InferenceForm:
             for d in range(2):
                 pair[d::2, :, :, d:d + kw] = kernel
             self.kernel, self.bias = cast(pair, bias.repeat_interleave(2))
-        self.pad = k - 1 - conv6.padding[0]  # the equivalent convolution's zero padding on each side
-        self.reach = k + hk - 1  # features needed from an output pixel's row and column on
+        self.reach = kernel.shape[-1]  # features needed from an output pixel's row and column on
 
     def features(self, x: torch.Tensor) -> torch.Tensor:
         """(B, C, N, N) input -> (B, c, N + 1, N + 1): everything before ``conv6``."""

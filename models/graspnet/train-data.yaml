@@ -109,7 +109,7 @@ train_grasp:            # python -m pipeline --params models/graspnet/train-data
   shards: data/train/shards
   out: models/graspnet/graspnet.safetensors
   work_dir: data/train_grasp
-  steps: 1200
+  steps: 1800
   epoch_steps: 200
   batch_size: 32
   lr: 0.001

@@ -63,7 +63,7 @@ class TrainConfig:
     shards: str = "shards"  # shard directory to train on (its base split)
     out: str = "models/graspnet/graspnet.safetensors"
     work_dir: str = "data/train_grasp"  # checkpoints
-    steps: int = 1200
+    steps: int = 1800
     epoch_steps: int = 200  # validation and checkpoint every this many steps
     batch_size: int = 32
     lr: float = 1e-3

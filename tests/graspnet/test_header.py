@@ -59,7 +59,7 @@ def test_bad_training_categories_are_refused():
 SHIPPED = ROOT / "models" / "graspnet" / "graspnet.safetensors"
 # sha256 over "name|dtype|shape|" and the bytes of every tensor (names sorted) of the shipped weights, as
 # make train-grasp wrote them (models/graspnet/README.md)
-SHIPPED_TENSORS = "e12419bdf72010e0ec93c2290875ef390d0e513831d415c76e286e5f2fcd57df"
+SHIPPED_TENSORS = "66d10af1e286c74d3554cae99ae37d09a995c5481d49655726b288a3d96b1372"
 
 
 def test_the_shipped_weights_trained_on_base_categories_only_and_say_so():

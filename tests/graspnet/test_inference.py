@@ -10,7 +10,7 @@ import torch.nn.functional as F
 from scipy import ndimage
 
 from graspnet.decode import decode_maps, decode_margin, mask_window, weighted_averages
-from graspnet.modeling.grconvnet import subpixel_weights
+from graspnet.modeling.grconvnet import subpixel_weights, tail_kernel
 from graspnet.netspec import NetSpec
 from graspnet.predict import NetPredictor, Target, crop_input, frame_for
 
@@ -40,7 +40,7 @@ def test_inference_form_computes_the_nets_own_function(spec):
     net = _net(spec)
     x = torch.randn(3, spec.in_channels, spec.input_size, spec.input_size)
     with torch.inference_mode():
-        ref = torch.cat(net(x), 1)
+        ref = torch.cat(net.forward_layers(x), 1)
         form = net.inference()
         n = spec.input_size
         got = form.maps(form.features(x.contiguous(memory_format=CL)), (0, n), (0, n))
@@ -60,6 +60,43 @@ def test_a_stride_2_transposed_conv_is_a_2x2_conv_and_a_pixel_shuffle(padding, o
     got = full[..., padding:padding + ref.shape[-2], padding:padding + ref.shape[-1]]
     assert got.shape == ref.shape
     np.testing.assert_allclose(got.detach().numpy(), ref.detach().numpy(), atol=1e-12)
+
+
+def test_a_1x1_transposed_conv_and_a_2x2_head_compose_to_the_scaled_head():
+    # By hand: conv6 multiplies by a and adds b6; the head sums h * (a x + b6) over its taps, plus hb.
+    a, b6, hb = 3.0, 0.5, -1.0
+    h = torch.tensor([[[[1.0, 2.0], [-1.0, 4.0]]]], dtype=torch.float64)
+    kernel, bias, pad = tail_kernel(torch.tensor([[[[a]]]], dtype=torch.float64), torch.tensor([b6], dtype=torch.float64),
+                                    0, h, torch.tensor([hb], dtype=torch.float64))
+    assert torch.equal(kernel, a * h) and pad == 0
+    assert float(bias[0]) == hb + b6 * (1.0 + 2.0 - 1.0 + 4.0)
+
+
+@pytest.mark.parametrize("spec", [NetSpec(inputs=("rgb", "mask", "parts"), input_size=32, channel_size=8),
+                                  NetSpec(inputs=("depth", "rgb"), input_size=24, channel_size=4, dropout=True,
+                                          prob=0.3)])
+def test_training_through_the_composed_heads_has_the_layers_function_and_gradients(spec):
+    net = _net(spec, seed=5).double().train()  # batch norm on the batch's statistics, as in training
+    x = torch.randn(3, spec.in_channels, spec.input_size, spec.input_size, dtype=torch.float64)
+    weights = torch.randn(4, 3, 1, spec.input_size, spec.input_size, dtype=torch.float64)
+
+    def run(forward):
+        torch.manual_seed(11)  # the same dropout draws for both
+        maps = forward(x)
+        loss = sum((w * m).sum() for w, m in zip(weights, maps))
+        return maps, torch.autograd.grad(loss, list(net.parameters()))
+
+    (maps, grads), (ref_maps, ref_grads) = run(net.forward), run(net.forward_layers)
+    for m, r in zip(maps, ref_maps):
+        np.testing.assert_allclose(m.detach().numpy(), r.detach().numpy(), rtol=0, atol=1e-11 * float(r.abs().max()))
+    scale = max(float(g.abs().max()) for g in ref_grads)
+    for (name, _), g, r in zip(net.named_parameters(), grads, ref_grads):
+        np.testing.assert_allclose(g.numpy(), r.numpy(), rtol=0, atol=1e-10 * scale, err_msg=name)
+    if spec.dropout:  # with a dropout between conv6 and the heads, eval mode composes them
+        net.eval()
+        with torch.no_grad():
+            for m, r in zip(net(x), net.forward_layers(x)):
+                np.testing.assert_allclose(m.numpy(), r.numpy(), rtol=0, atol=1e-11 * float(r.abs().max()))
 
 
 def test_a_window_of_the_maps_has_the_bits_of_the_whole_map():
