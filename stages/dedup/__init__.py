@@ -16,16 +16,20 @@ At scale (1e5-1e6 scenes; N scenes, D = 384 dims, L ~ 50 tokens a scene), in fix
 bit, do not depend on the chunk size, the workers or the executor), as tasks the executor spreads
 (:mod:`pipeline.stage`; a local pool, or Ray actors that keep the encoder):
 
-1. **Encode** each block (:class:`EncodeTask`): the mean-pooled sentence embeddings (unit norm, float32)
-   and the texts go to the scratch folder: 1.5 KB + the text, about 1.9 KB a scene (no token
-   embeddings). Sentences of the same token length share a batch, unpadded, so a sentence's embeddings
-   do not depend on the others in its batch.
+1. **Encode** each block (:class:`EncodeTask`): the mean-pooled sentence embeddings (unit norm, float32),
+   the wordpieces as sorted int32 keys (:func:`wordpiece_keys`, about 0.2 KB) and the texts go to the
+   scratch folder: about 2.1 KB a scene (no token embeddings). Sentences of the same token length share
+   a batch, unpadded, so a sentence's embeddings do not depend on the others in its batch.
 2. **Retrieve** for each block (:class:`RetrieveTask`): a scene's candidates are the ``candidates``
    earlier scenes (kept or not: the decision comes later) with the highest pooled cosine among those
    whose cosine reaches ``dedup.gate`` (equal cosines: the earlier scene; ``candidates = 0``: all that
    reach the gate). The block is compared with every block up to it, tile by tile: N^2 D / 2
-   multiply-adds in all, spread over the blocks; no N x N matrix. The task also gives each scene its
-   cluster: the nearest of ``N / cluster_scenes`` centroids of a spherical k-means on the pooled
+   multiply-adds in all, spread over the blocks; no N x N matrix. Of those, a pair is kept only if the
+   two descriptions' wordpiece multisets overlap by at least ``dedup.overlap`` (Dice: 2 |A & B| / (|A| +
+   |B|), CLS and SEP left out; :func:`word_overlap`), a few microseconds a pair: a description whose
+   BERTScore F1 against another is above 0.85 shares most of its wordpieces with it, while the pooled
+   cosine alone lets through many pairs that share a topic and few words (below). The task also gives
+   each scene its cluster: the nearest of ``N / cluster_scenes`` centroids of a spherical k-means on the pooled
    embeddings of the first ``sample_scenes`` scenes (:func:`kmeans`, run here with no random draw).
 3. **Score** each group (:class:`ScoreTask`): the exact BERTScore F1 of every pair whose scene is in
    it. A scene's group is its cluster, moved by three rounds of label propagation over the candidate
@@ -38,22 +42,30 @@ bit, do not depend on the chunk size, the workers or the executor), as tasks the
 4. **Decide** (:func:`keep_first`, in the stage's process): in index order, a scene is dropped iff a
    *kept* candidate scores above the threshold, matched to the best-scoring kept candidate (equal: the
    earliest). A kept scene's ``nearest_id`` / ``nearest_score`` are its best kept candidate's (null when
-   none of its candidates is kept: no earlier scene reaches the gate, or every one retrieved was itself
+   none of its candidates is kept: no earlier scene reaches the gates, or every one retrieved was itself
    dropped). O(N + pairs) time and memory.
 
 Exactness: the rule is applied exactly to the retrieved pairs; the clusters only group the work. A
-near-duplicate pair is missed only if its pooled cosine is below the gate or if more than ``candidates``
-earlier scenes are closer. On 100,000 template scenes (``bench/bench_dedup.py``'s, 10% planted
-near-copies) the 11,501 retrieved pairs above F1 0.85 had pooled cosines from 0.755 up (0.1% of them
-below 0.785, 1% below 0.840), so the 0.75 gate sits just under the lowest: raising it to 0.77 would have
-cost 2 of the 9,317 drops and a third of step 3's encodings, to 0.80 20 drops (an ad-hoc count from
-that run's scored pairs). ``bench/bench_dedup.py`` measures recall and precision against the previous
-implementation (top-16 earlier kept scenes, no gate) and against all pairs. ``gate = -1, candidates = 0``
+near-duplicate pair is missed only if its pooled cosine is below the gate, if more than ``candidates``
+earlier scenes are closer, or if its word overlap is below ``overlap``. The overlap gate is set for the
+0.85 threshold: lower it with the threshold (0 turns it off). On 100,000 template scenes
+(``bench/bench_dedup.py``'s, 10% planted near-copies) the 11,501 retrieved pairs above F1 0.85 had pooled
+cosines from 0.755 up (0.1% of them below 0.785, 1% below 0.840), so the 0.75 gate sits just under the
+lowest: raising it to 0.77 would have cost 2 of the 9,317 drops and a third of step 3's encodings, to
+0.80 20 drops (an ad-hoc count from that run's scored pairs). Of the 418,777 pairs retrieved there (4.2 a
+scene), 97% scored below 0.85; the 11,501 above had a word overlap from 0.606 up, and no pair below 0.5
+scored above 0.803. The 0.5 overlap gate keeps 111,545 of the pairs (27%), in which 66% of the scenes
+take part instead of 86%, and keep-first over them drops the same 9,317 scenes against the same sources
+(recall and precision 1.0; 0.45-0.6 do too); step 3 then encodes 0.79 scenes a scene instead of 1.33
+(0.46, 0.61, 0.79 at 25,000, 50,000, 100,000 scenes, against 0.81, 1.04, 1.33). The price: a kept scene's
+``nearest_id`` is its best kept candidate among the pairs kept, so 37,188 kept scenes have one instead of
+60,428. ``bench/bench_dedup.py`` measures recall and precision against the previous implementation
+(top-16 earlier kept scenes, no gate) and against all pairs. ``gate = -1, overlap = 0, candidates = 0``
 scores every earlier scene: the all-pairs rule itself, O(N^2) pairs.
 
 The scratch folder (``_work/`` in the stage's output folder, on storage every worker sees) keeps
 finished encode and retrieve tasks, so a killed run resumes them; it is removed once the decisions are
-made. A killed run's scratch is at most the 1.9 KB a scene above plus its candidate pairs.
+made. A killed run's scratch is at most the 2.1 KB a scene above plus its candidate pairs.
 
 Files: ``encoder.py`` (the encoder, exact F1), ``retrieval.py`` (candidates, k-means), ``tasks.py``
 (the tasks and their scratch), ``steps.py`` (the steps in order and the decision); here, the config, the
@@ -77,13 +89,13 @@ from pipeline.config import require
 from pipeline.stage import WholeContext, WholeInputStage
 from pipeline.store import fingerprint
 from stages.dedup.encoder import Encoded, Encoder, bertscore_f1
-from stages.dedup.retrieval import kmeans, nearest_centroid, retrieve, spread_labels
+from stages.dedup.retrieval import kmeans, nearest_centroid, retrieve, spread_labels, word_overlap, wordpiece_keys
 from stages.dedup.steps import Decision, keep_first, run_steps
 from stages.dedup.tasks import BlockSource
 
 __all__ = ["DedupConfig", "DedupStage", "Decision", "Encoded", "Encoder", "bertscore_f1", "find_duplicates",
            "keep_first", "keep_first_texts", "kmeans", "nearest_centroid", "retrieve",
-           "spread_labels"]
+           "spread_labels", "word_overlap", "wordpiece_keys"]
 
 
 @dataclass(frozen=True)
@@ -95,6 +107,7 @@ class DedupConfig:
     baseline_path: str | None = None  # a bert_score baseline TSV: rescale scores with it
     candidates: int = 16  # exact BERTScore on at most the k nearest earlier scenes; 0 = all that reach the gate
     gate: float = 0.75  # ... whose pooled cosine is at least this; -1 = no gate (with candidates 0: all pairs)
+    overlap: float = 0.5  # ... and whose wordpiece multisets' Dice coefficient is at least this; 0 = no such gate
     block: int = 2048  # scenes per encode / retrieve task
     cluster_scenes: int = 2048  # scenes per cluster of the exact scoring (k-means on the pooled embeddings)
     sample_scenes: int = 32768  # k-means runs on the first this many scenes
@@ -108,6 +121,7 @@ class DedupConfig:
         require(1 <= self.num_layers <= 48, "num_layers", f"must be in [1, 48], got {self.num_layers}")
         require(self.candidates >= 0, "candidates", f"must be >= 0, got {self.candidates}")
         require(-1.0 <= self.gate <= 1.0, "gate", f"must be in [-1, 1], got {self.gate}")
+        require(0.0 <= self.overlap <= 1.0, "overlap", f"must be in [0, 1], got {self.overlap}")
         require(self.block >= 1, "block", f"must be >= 1, got {self.block}")
         require(self.cluster_scenes >= 1, "cluster_scenes", f"must be >= 1, got {self.cluster_scenes}")
         require(self.sample_scenes >= 1, "sample_scenes", f"must be >= 1, got {self.sample_scenes}")
@@ -145,12 +159,14 @@ def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Enco
 
 
 def find_duplicates(texts: Sequence[str], threshold: float = 0.85, *, candidates: int = DedupConfig.candidates,
-                    gate: float = DedupConfig.gate, block_size: int = DedupConfig.block,
-                    config: DedupConfig | None = None, **kwargs) -> dict[int, tuple[int, float]]:
+                    gate: float = DedupConfig.gate, overlap: float = DedupConfig.overlap,
+                    block_size: int = DedupConfig.block, config: DedupConfig | None = None,
+                    **kwargs) -> dict[int, tuple[int, float]]:
     """Keep-first near-duplicates of ``texts``: {dropped index: (index of the kept text it duplicates,
-    their BERTScore F1)}. ``config`` (default: ``DedupConfig`` with the given threshold, candidates, gate
-    and block); ``kwargs``: those of :func:`keep_first_texts`."""
-    config = config or DedupConfig(threshold=threshold, candidates=candidates, gate=gate, block=block_size)
+    their BERTScore F1)}. ``config`` (default: ``DedupConfig`` with the given threshold, candidates, gate,
+    overlap and block); ``kwargs``: those of :func:`keep_first_texts`."""
+    config = config or DedupConfig(threshold=threshold, candidates=candidates, gate=gate, overlap=overlap,
+                                   block=block_size)
     decisions = keep_first_texts(texts, config, **kwargs)
     return {i: (d.nearest, d.score) for i, d in enumerate(decisions) if not d.kept}
 

@@ -32,6 +32,7 @@ class Encoded:
     weights: np.ndarray
     offsets: np.ndarray  # (n + 1,) int64
     pooled: np.ndarray
+    ids: np.ndarray | None = None  # (T,) int64: the wordpiece ids the encoder read (CLS and SEP included)
 
     def __len__(self) -> int:
         return len(self.pooled)
@@ -86,6 +87,7 @@ class Encoder:
             self.idf_dict[tok.cls_token_id] = 0
         self.baseline = float(self.scorer.baseline_vals[2]) if config.baseline_path is not None else None
         self.dim = int(self.scorer._model.config.hidden_size)
+        self.special_ids = (int(tok.cls_token_id), int(tok.sep_token_id))  # left out of the word overlap
 
     def idf_of(self, sents: Sequence[str]) -> tuple[dict[int, float], float]:
         """bert_score's idf weights of a corpus, as (token id -> weight, the weight of unseen tokens):
@@ -139,7 +141,8 @@ class Encoder:
         if len(ids):
             with np.errstate(invalid="ignore", divide="ignore"):  # all weights 0: NaN, F1 0 as in bert_score
                 weights /= np.repeat(np.add.reduceat(weights, offsets[:-1]), lens)
-        return Encoded(tokens, weights, offsets, pooled)
+        flat = np.fromiter((t for x in ids for t in x), np.int64, count=int(offsets[-1]))
+        return Encoded(tokens, weights, offsets, pooled, flat)
 
 
 def dot_t(a: np.ndarray, b: np.ndarray) -> np.ndarray:

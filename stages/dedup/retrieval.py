@@ -1,7 +1,9 @@
-"""Candidate retrieval by pooled cosine, and the k-means that groups the exact scoring (steps 2 and 3
-of the module docstring of :mod:`stages.dedup`)."""
+"""Candidate retrieval by pooled cosine and word overlap, and the k-means that groups the exact scoring
+(steps 2 and 3 of the module docstring of :mod:`stages.dedup`)."""
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -66,6 +68,33 @@ def retrieve(q: np.ndarray, start: int, load_block, b: int, block: int, k: int, 
         cols = np.concatenate(found_c) if found_c else np.zeros(0, np.int64)
     order = np.lexsort((cols, rows))
     return (rows[order] + start).astype(np.int64), cols[order].astype(np.int64)
+
+
+def wordpiece_keys(ids: np.ndarray, offsets: np.ndarray, special: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """Each sentence's wordpieces as a sorted set of int32 keys, ``id * 256 + occurrence`` (a wordpiece's
+    k-th occurrence in the sentence is its k-th key; the 256th and later count as the 255th), so the size
+    of two sentences' key-set intersection is the size of the intersection of their wordpiece multisets.
+    ``ids``/``offsets``: :class:`~stages.dedup.encoder.Encoded`'s; ``special`` ids (CLS, SEP) are left
+    out. Returns (keys, offsets (n + 1,) int64)."""
+    out, offs = [], [0]
+    drop = np.asarray(special, np.int64)
+    for a, b in zip(offsets[:-1].tolist(), offsets[1:].tolist()):
+        x = ids[a:b]
+        x = np.sort(x[~np.isin(x, drop)])
+        first = np.searchsorted(x, x, side="left")
+        occ = np.minimum(np.arange(len(x)) - first, 255)
+        keys = np.unique(x * 256 + occ).astype(np.int32)
+        out.append(keys)
+        offs.append(offs[-1] + len(keys))
+    keys = np.concatenate(out) if out else np.zeros(0, np.int32)
+    return keys, np.asarray(offs, np.int64)
+
+
+def word_overlap(a: np.ndarray, b: np.ndarray) -> float:
+    """Dice coefficient of two sentences' wordpiece multisets from their :func:`wordpiece_keys`:
+    2 |A & B| / (|A| + |B|) (1.0 for two empty sentences)."""
+    total = len(a) + len(b)
+    return 2.0 * len(np.intersect1d(a, b, assume_unique=True)) / total if total else 1.0
 
 
 def kmeans(x: np.ndarray, k: int, iterations: int = 10) -> np.ndarray:

@@ -66,10 +66,10 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     sample = np.concatenate([np.load(work / f"block-{b:05d}.npy") for b in range((m + block - 1) // block)])[:m]
     centroids = kmeans(sample, min(max(1, round(seen / config.cluster_scenes)), max(1, m // 8)))
     blocks = sorted({p // block for p in decide})
-    fp = fingerprint([base_fp, "retrieve", config.candidates, config.gate,
+    fp = fingerprint([base_fp, "retrieve", config.candidates, config.gate, config.overlap,
                       hashlib.sha256(centroids.tobytes()).hexdigest()])
     found = list(run_map([RetrieveTask(b, fingerprint([fp, enc_fp[: b + 1]]), str(work), block, config.candidates,
-                                       config.gate, centroids) for b in blocks]))
+                                       config.gate, centroids, config.overlap) for b in blocks]))
     q = np.concatenate([r["q"] for r in found]) if found else np.zeros(0, np.int64)
     c = np.concatenate([r["c"] for r in found]) if found else np.zeros(0, np.int64)
     cluster = np.full(n, -1, np.int64)
@@ -87,7 +87,7 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     order = np.lexsort((c, q))
     q, c, f1 = q[order], c[order], f1[order]
     if stats is not None:
-        stats.update(exact_pairs=int(len(q)), encoded=encoded, rescored=sum(r["encoded"] for r in scored),
+        stats.update(retrieved_pairs=sum(r["retrieved"] for r in found), exact_pairs=int(len(q)), encoded=encoded, rescored=sum(r["encoded"] for r in scored),
                      clusters=int(len(centroids)), score_tasks=len(tasks))
     out = keep_first(list(decide), q, c, f1, config.threshold, kept)
     if stats is not None:

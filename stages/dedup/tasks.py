@@ -1,5 +1,5 @@
 """The dedup stage's tasks (run by any executor) and the scratch folder they share: a block's pooled
-embeddings and texts, and its candidate pairs; each written to a temp name and committed by a small
+embeddings, wordpiece keys and texts, and its candidate pairs; each written to a temp name and committed by a small
 record, so a resumed run reuses finished blocks."""
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import numpy as np
 
 from pipeline.chunk import WorkerState
 from stages.dedup.encoder import Encoder, bertscore_f1
-from stages.dedup.retrieval import nearest_centroid, retrieve
+from stages.dedup.retrieval import nearest_centroid, retrieve, word_overlap, wordpiece_keys
 
 
 @dataclass(frozen=True)
@@ -82,8 +82,9 @@ class _BlockTexts:
 
 @dataclass(frozen=True)
 class EncodeTask:
-    """Step 1 for block ``b``: its pooled embeddings (n, D) float32 and texts into ``work``; skipped when a
-    block with this fingerprint is there (a resumed run)."""
+    """Step 1 for block ``b``: its pooled embeddings (n, D) float32, wordpiece keys
+    (:func:`~stages.dedup.retrieval.wordpiece_keys`) and texts into ``work``; skipped when a block with
+    this fingerprint is there (a resumed run)."""
 
     b: int
     fingerprint: str
@@ -97,8 +98,12 @@ class EncodeTask:
             return {"b": self.b, "encoded": 0}
         texts = self.source.read(state.data_dir, state.stage.upstream)
         state.stage.ensure_setup()
-        pooled = state.stage.encoder.encode(texts).pooled
-        _save_npy(work / f"block-{self.b:05d}.npy", pooled)
+        encoder = state.stage.encoder
+        enc = encoder.encode(texts)
+        keys, offsets = wordpiece_keys(enc.ids, enc.offsets, encoder.special_ids)
+        _save_npy(work / f"block-{self.b:05d}.npy", enc.pooled)
+        _save_npy(work / f"keys-{self.b:05d}.npy", keys)
+        _save_npy(work / f"keys-{self.b:05d}.offsets.npy", offsets)
         _save_texts(work, self.b, texts)
         _commit(done, {"fingerprint": self.fingerprint, "n": len(texts)})  # the commit point, written last
         return {"b": self.b, "encoded": len(texts)}
@@ -106,8 +111,10 @@ class EncodeTask:
 
 @dataclass(frozen=True)
 class RetrieveTask:
-    """Step 2 for block ``b``: the candidate pairs of its scenes among the blocks up to it, and the cluster
-    of each of its scenes (the nearest of ``centroids``); kept in ``work`` so a resumed run reuses them."""
+    """Step 2 for block ``b``: the candidate pairs of its scenes among the blocks up to it (the pooled-cosine
+    top ``candidates`` at ``gate``, then those whose word overlap reaches ``overlap``), and the cluster of
+    each of its scenes (the nearest of ``centroids``); kept in ``work`` so a resumed run reuses them.
+    ``retrieved``: the pairs before the overlap gate."""
 
     b: int
     fingerprint: str
@@ -116,22 +123,47 @@ class RetrieveTask:
     candidates: int
     gate: float
     centroids: np.ndarray
+    overlap: float = 0.0
 
     def run(self, state: WorkerState) -> dict:
         work = Path(self.work)
         done = work / f"pairs-{self.b:05d}.json"
         if _record(done).get("fingerprint") == self.fingerprint:
             with np.load(work / f"pairs-{self.b:05d}.npz") as z:
-                return {"b": self.b, "q": z["q"], "c": z["c"], "cluster": z["cluster"]}
+                return {"b": self.b, "q": z["q"], "c": z["c"], "cluster": z["cluster"], "retrieved": int(z["retrieved"])}
         q = np.load(work / f"block-{self.b:05d}.npy")
         rows, cols = retrieve(q, self.b * self.block, lambda p: np.load(work / f"block-{p:05d}.npy"), self.b,
                               self.block, self.candidates, self.gate)
+        retrieved = len(rows)
+        if self.overlap > 0 and retrieved:
+            keep = overlaps(rows, cols, self.block, _BlockKeys(work)) >= self.overlap
+            rows, cols = rows[keep], cols[keep]
         cluster = nearest_centroid(q, self.centroids)
         tmp = work / f".pairs-{self.b:05d}.tmp-{os.getpid()}.npz"
-        np.savez(tmp, q=rows, c=cols, cluster=cluster)
+        np.savez(tmp, q=rows, c=cols, cluster=cluster, retrieved=np.int64(retrieved))
         os.replace(tmp, work / f"pairs-{self.b:05d}.npz")
         _commit(done, {"fingerprint": self.fingerprint})
-        return {"b": self.b, "q": rows, "c": cols, "cluster": cluster}
+        return {"b": self.b, "q": rows, "c": cols, "cluster": cluster, "retrieved": retrieved}
+
+
+class _BlockKeys:
+    """The wordpiece keys of the scenes of the blocks in ``work``, by block (loaded once each)."""
+
+    def __init__(self, work: Path):
+        self.work, self._open = work, {}
+
+    def __call__(self, b: int, i: int) -> np.ndarray:
+        if b not in self._open:
+            self._open[b] = (np.load(self.work / f"keys-{b:05d}.npy"), np.load(self.work / f"keys-{b:05d}.offsets.npy"))
+        keys, off = self._open[b]
+        return keys[off[i]:off[i + 1]]
+
+
+def overlaps(rows: np.ndarray, cols: np.ndarray, block: int, keys) -> np.ndarray:
+    """The word overlap (:func:`~stages.dedup.retrieval.word_overlap`) of each pair of positions;
+    ``keys(b, i)`` gives the wordpiece keys of the i-th scene of block b."""
+    return np.array([word_overlap(keys(r // block, r % block), keys(c // block, c % block))
+                     for r, c in zip(rows.tolist(), cols.tolist())], np.float64)
 
 
 @dataclass(frozen=True)

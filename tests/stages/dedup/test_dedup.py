@@ -27,7 +27,7 @@ def bow(texts: list[str]) -> Encoded:
     pooled = np.stack([np.bincount(r, minlength=dim) for r in rows]).astype(np.float32)
     pooled /= np.linalg.norm(pooled, axis=1, keepdims=True)
     offsets = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
-    return Encoded(tokens, weights, offsets, pooled)
+    return Encoded(tokens, weights, offsets, pooled, np.concatenate(rows).astype(np.int64))
 
 
 def words(*idx: int) -> str:
@@ -39,15 +39,16 @@ class Bow:
 
     baseline = None
     dim = len(WORDS)
+    special_ids = ()
 
     def encode(self, texts):
         return bow(list(texts))
 
 
-def decide(texts, threshold=0.85, candidates=64, block=4096, gate=-1.0):
-    """Decisions for ``texts`` in blocks of ``block`` scenes (no gate by default); and the exact pairs."""
+def decide(texts, threshold=0.85, candidates=64, block=4096, gate=-1.0, overlap=0.0):
+    """Decisions for ``texts`` in blocks of ``block`` scenes (no gates by default); and the exact pairs."""
     stats = {}
-    config = DedupConfig(threshold=threshold, candidates=candidates, block=block, gate=gate)
+    config = DedupConfig(threshold=threshold, candidates=candidates, block=block, gate=gate, overlap=overlap)
     return keep_first_texts(texts, config, encoder=Bow(), stats=stats), stats["exact_pairs"]
 
 
@@ -198,6 +199,34 @@ def test_block_boundaries_do_not_change_decisions():
         assert d == ref, block
 
 
+def test_word_overlap_by_hand():
+    # wordpieces 5, 7, 5 against 5, 9 (1 and 2 the special tokens): the multisets share one 5, so
+    # Dice = 2 x 1 / (3 + 2) = 0.4; a sentence against itself 1; nothing in common 0
+    ids = np.array([1, 5, 7, 5, 2, 1, 5, 9, 2, 1, 8, 2], np.int64)
+    keys, off = dd.wordpiece_keys(ids, np.array([0, 5, 9, 12]), (1, 2))
+    s = [keys[off[i]:off[i + 1]] for i in range(3)]
+    assert [len(x) for x in s] == [3, 2, 1]
+    assert dd.word_overlap(s[0], s[1]) == pytest.approx(0.4)
+    assert dd.word_overlap(s[0], s[0]) == 1.0 and dd.word_overlap(s[0], s[2]) == 0.0
+
+
+def test_the_overlap_gate_scores_fewer_pairs_and_drops_the_same_scenes():
+    # bag of words: F1 is the Dice coefficient of the word sets, so a gate at most the threshold keeps
+    # every pair that could drop a scene. (C, A) overlap 6/8 = 0.75 is not scored at 0.8; (B, A) and (C, B)
+    # at 7/8 are, and D overlaps nothing.
+    texts = [A, B, C, D]
+    stats = {}
+    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.8)
+    gated = keep_first_texts(texts, config, encoder=Bow(), stats=stats)
+    assert stats["retrieved_pairs"] == 6 and stats["exact_pairs"] == 2
+    ref, pairs = decide(texts)
+    assert pairs == 6
+    assert [d.kept for d in gated] == [d.kept for d in ref] == [True, False, True, True]
+    assert (gated[1].nearest, gated[1].score) == (ref[1].nearest, ref[1].score) == (0, pytest.approx(0.875))
+    # C's only kept candidate above the gate was B, which is dropped: no nearest, where all pairs give A's 0.75
+    assert gated[2].nearest is None and (ref[2].nearest, ref[2].score) == (0, pytest.approx(0.75))
+
+
 def test_keep_first_by_hand():
     # pairs (q, c, f1) sorted by (q, c); scene 1 drops against 0; 2's best kept candidate is 0 (1 is dropped)
     q, c, f1 = np.array([1, 2, 2, 3]), np.array([0, 0, 1, 2]), np.array([0.9, 0.6, 0.95, 0.86])
@@ -217,6 +246,8 @@ def test_config_ranges():
         DedupConfig(candidates=-1)
     with pytest.raises(ValueError, match="gate"):
         DedupConfig(gate=1.5)
+    with pytest.raises(ValueError, match="overlap"):
+        DedupConfig(overlap=1.5)
     with pytest.raises(ValueError, match="block"):
         DedupConfig(block=0)
     with pytest.raises(ValueError, match="device"):
@@ -296,8 +327,9 @@ def test_find_duplicates_agrees_with_all_pairs_bert_score(encoder):
         else:
             kept.append(i)
     assert 5 <= len(ref) <= 15  # the test means something: drops, and edited copies that stay
-    for candidates, gate in ((0, -1.0), (4, DedupConfig.gate)):  # every earlier scene; the default retrieval
-        got = find_duplicates(texts, candidates=candidates, gate=gate, encoder=encoder, block_size=16)
+    # every earlier scene; the default retrieval
+    for candidates, gate, overlap in ((0, -1.0, 0.0), (4, DedupConfig.gate, DedupConfig.overlap)):
+        got = find_duplicates(texts, candidates=candidates, gate=gate, overlap=overlap, encoder=encoder, block_size=16)
         assert {i: j for i, (j, _) in got.items()} == {i: j for i, (j, _) in ref.items()}
         np.testing.assert_allclose([got[i][1] for i in ref], [ref[i][1] for i in ref], atol=1e-5)
 
@@ -346,8 +378,9 @@ def test_stage_matches_find_duplicates_and_resumes_to_the_same_bytes(tmp_path, e
 
     run = RunParams(seed=4, chunk_size=4)
     run_stage(ScenesStage(ScenesConfig(num_scenes=24), run), tmp_path, progress=False)
-    # template scenes rarely reach 0.85: lower it, with no gate; blocks of 5 scenes across chunks of 4
-    config = DedupConfig(threshold=0.5, candidates=3, gate=-1.0, block=5)
+    # template scenes rarely reach 0.85: lower it, with no gates (the overlap gate's 0.5 is set for the
+    # 0.85 threshold); blocks of 5 scenes across chunks of 4
+    config = DedupConfig(threshold=0.5, candidates=3, gate=-1.0, overlap=0.0, block=5)
     s = run_stage(DedupStage(config, run), tmp_path, progress=False)
     assert not (tmp_path / "dedup" / "_work").exists()  # the scratch is gone once the decisions are made
     store = ChunkStore(tmp_path / "dedup")
