@@ -254,6 +254,11 @@ def _sub(args: list[str]) -> dict:
     return result
 
 
+def _ov(stats: dict) -> str:
+    v = stats.get("duplicate_overlap")
+    return "-" if v is None else f"{v:.3f}"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=100_000, help="scenes of the scale run (0: skip it)")
@@ -307,7 +312,7 @@ def main(argv=None) -> int:
                       f"their source)",
                   f"  {'workers':>7} {'wall s':>8} {'speed-up':>8} {'RSS MB main':>11} {'RSS MB worker':>13} {'run MB':>7} "
                   f"{'scratch MB':>10} {'B/scene':>7} {'retrieved':>10} {'exact evals':>11} {'rescored':>9} "
-                  f"{'clusters':>8} {'dropped':>7} {'same':>5}"]
+                  f"{'clusters':>8} {'dropped':>7} {'dup ov':>6} {'same':>5}"]
         base = runs[min(runs)]["wall"]
         for w, r in runs.items():
             same = r["found"] == first["found"]
@@ -316,7 +321,7 @@ def main(argv=None) -> int:
             lines.append(f"  {w:7d} {r['wall']:8.1f} {base / r['wall']:8.2f} {r['rss_main']:11.0f} "
                          f"{r['rss_worker'] if w > 1 else 0:13.0f} {r['pss_peak'] / 2**20:7.0f} {r['scratch_peak'] / 1e6:10.1f} "
                          f"{r['scratch_peak'] / args.n:7.0f} {st['retrieved_pairs']:10,d} {st['exact_pairs']:11,d} {st['rescored']:9,d} "
-                         f"{st['clusters']:8d} {len(r['found']):7d} {str(same):>5}")
+                         f"{st['clusters']:8d} {len(r['found']):7d} {_ov(st):>6} {str(same):>5}")
         if args.baseline_overlap is not None:
             w = max(runs)
             i = common.index("--overlap")
@@ -339,8 +344,9 @@ def main(argv=None) -> int:
                       f"(time ratio) / (size ratio) = {growth:.3f}; peak memory of the run {big['pss_peak'] / 2**30:.2f} GB "
                       f"(RSS {big['rss_main']:.0f} MB main, {big['rss_worker'] if w > 1 else 0:.0f} MB the largest worker); "
                       f"scratch {big['scratch_peak'] / 1e6:.1f} MB = {big['scratch_peak'] / args.growth:.0f} B/scene; "
-                      f"{big['stats']['exact_pairs']:,d} exact evals, {len(big['found'])} dropped, "
-                      f"{args.growth - len(big['found'])} kept"]
+                      f"{big['stats']['exact_pairs']:,d} exact evals, {big['stats']['rescored']:,d} rescored, "
+                      f"{len(big['found'])} dropped, {args.growth - len(big['found'])} kept, "
+                      f"lowest word overlap of a pair above the threshold {_ov(big['stats'])}"]
         if args.reference:
             ref = _sub(common + ["--reference-one", "--reference", args.reference, "--ref-k", str(args.ref_k),
                                  "--workers", args.workers])

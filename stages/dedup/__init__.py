@@ -90,7 +90,7 @@ from pipeline.stage import WholeContext, WholeInputStage
 from pipeline.store import fingerprint
 from stages.dedup.encoder import Encoded, Encoder, bertscore_f1
 from stages.dedup.retrieval import kmeans, nearest_centroid, retrieve, spread_labels, word_overlap, wordpiece_keys
-from stages.dedup.steps import Decision, keep_first, run_steps
+from stages.dedup.steps import Decision, keep_first, overlap_warning, run_steps
 from stages.dedup.tasks import BlockSource
 
 __all__ = ["DedupConfig", "DedupStage", "Decision", "Encoded", "Encoder", "bertscore_f1", "find_duplicates",
@@ -107,7 +107,7 @@ class DedupConfig:
     baseline_path: str | None = None  # a bert_score baseline TSV: rescale scores with it
     candidates: int = 16  # exact BERTScore on at most the k nearest earlier scenes; 0 = all that reach the gate
     gate: float = 0.75  # ... whose pooled cosine is at least this; -1 = no gate (with candidates 0: all pairs)
-    overlap: float = 0.5  # ... and whose wordpiece multisets' Dice coefficient is at least this; 0 = no such gate
+    overlap: float = 0.55  # ... and whose wordpiece multisets' Dice coefficient is at least this; 0 = no such gate
     block: int = 2048  # scenes per encode / retrieve task
     cluster_scenes: int = 2048  # scenes per cluster of the exact scoring (k-means on the pooled embeddings)
     sample_scenes: int = 32768  # k-means runs on the first this many scenes
@@ -136,8 +136,9 @@ def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Enco
     ``config``; with ``idf``, weights over ``texts``); ``executor``: a :mod:`pipeline.executors` executor
     for the tasks, whose workers build their own encoder from ``config`` (default: this process).
     ``work_dir``: where the scratch folder is made (default: the system temp dir). ``stats``, if given,
-    receives ``exact_pairs``, ``encoded``, ``rescored`` (scenes encoded again to score), ``clusters``,
-    ``score_tasks`` and ``kept``."""
+    receives ``retrieved_pairs``, ``exact_pairs``, ``encoded``, ``rescored`` (scenes encoded again to
+    score), ``clusters``, ``score_tasks``, ``duplicate_overlap`` (:func:`~stages.dedup.steps.duplicate_overlap`)
+    and ``kept``."""
     from pipeline.config import RunParams
     from pipeline.executors import SerialExecutor
 
@@ -244,6 +245,9 @@ class DedupStage(WholeInputStage):
         decisions = run_steps(sources, n, self.config, work, ctx.map, idf, base, decide, kept, stats)
         ctx.log(f"dedup: {n} scenes, {stats['exact_pairs']} exact pairs, {stats['rescored']} scenes encoded again "
                 f"for scoring")
+        warning = overlap_warning(stats["duplicate_overlap"], self.config.overlap)
+        if warning:
+            ctx.log(warning)
         for i, d in decisions.items():
             nearest = None if d.nearest is None else ids[d.nearest]
             if d.kept:

@@ -48,6 +48,30 @@ def keep_first(positions: Sequence[int], q: np.ndarray, c: np.ndarray, f1: np.nd
     return out
 
 
+def duplicate_overlap(ov: np.ndarray, f1: np.ndarray, threshold: float) -> float | None:
+    """The lowest word overlap among the scored pairs above ``threshold``: how close the closest
+    near-duplicate came to the overlap gate (None: no such pair, or no overlap computed). A run whose
+    value sits just above ``dedup.overlap`` may have lost pairs just below it (:data:`OVERLAP_MARGIN`)."""
+    above = ov[(f1 > threshold) & ~np.isnan(ov)]
+    return float(above.min()) if len(above) else None
+
+
+# the stage warns when a near-duplicate's word overlap is within this of the gate: on the benchmark's
+# 100,000 template scenes the lowest was 0.606, 0.056 above the 0.55 default, and no pair below 0.55
+# scored above 0.823
+OVERLAP_MARGIN = 0.05
+
+
+def overlap_warning(closest: float | None, overlap: float) -> str | None:
+    """The stage's warning when the closest near-duplicate's word overlap (:func:`duplicate_overlap`) is
+    within :data:`OVERLAP_MARGIN` of the gate ``overlap``; None otherwise."""
+    if closest is None or overlap <= 0 or closest >= overlap + OVERLAP_MARGIN:
+        return None
+    return (f"dedup: warning: a near-duplicate pair shares only {closest:.3f} of its wordpieces, within "
+            f"{OVERLAP_MARGIN} of dedup.overlap ({overlap}): pairs just below the gate may be near-duplicates "
+            f"too; lower dedup.overlap for this text (0 turns the gate off)")
+
+
 def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Path, run_map, idf: tuple | None,
          base_fp: str, decide: Sequence[int], kept: np.ndarray, stats: dict | None = None) -> dict[int, Decision]:
     """Steps 1-4 over blocks of ``config.block`` positions (``sources[b]``: block b's texts), deciding the
@@ -66,12 +90,13 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     sample = np.concatenate([np.load(work / f"block-{b:05d}.npy") for b in range((m + block - 1) // block)])[:m]
     centroids = kmeans(sample, min(max(1, round(seen / config.cluster_scenes)), max(1, m // 8)))
     blocks = sorted({p // block for p in decide})
-    fp = fingerprint([base_fp, "retrieve", config.candidates, config.gate, config.overlap,
+    fp = fingerprint([base_fp, "retrieve-ov", config.candidates, config.gate, config.overlap,
                       hashlib.sha256(centroids.tobytes()).hexdigest()])
     found = list(run_map([RetrieveTask(b, fingerprint([fp, enc_fp[: b + 1]]), str(work), block, config.candidates,
                                        config.gate, centroids, config.overlap) for b in blocks]))
     q = np.concatenate([r["q"] for r in found]) if found else np.zeros(0, np.int64)
     c = np.concatenate([r["c"] for r in found]) if found else np.zeros(0, np.int64)
+    ov = np.concatenate([r["ov"] for r in found]) if found else np.zeros(0, np.float32)
     cluster = np.full(n, -1, np.int64)
     for r in found:
         cluster[r["b"] * block: r["b"] * block + len(r["cluster"])] = r["cluster"]
@@ -79,15 +104,16 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     # pair's candidate from another group is encoded there too
     group = spread_labels(q, c, cluster)[q]
     order = np.lexsort((c, q, group))
-    q, c, group = q[order], c[order], group[order]
+    q, c, ov, group = q[order], c[order], ov[order], group[order]
     bounds = np.flatnonzero(np.diff(np.concatenate([[-1], group, [-2]]))) if len(q) else np.zeros(1, np.int64)
     tasks = [ScoreTask(int(group[a]), str(work), block, q[a:z], c[a:z], idf) for a, z in zip(bounds[:-1], bounds[1:])]
     scored = list(run_map(tasks))
     f1 = np.concatenate([r["f1"] for r in scored]) if scored else np.zeros(0)
     order = np.lexsort((c, q))
-    q, c, f1 = q[order], c[order], f1[order]
+    q, c, ov, f1 = q[order], c[order], ov[order], f1[order]
     if stats is not None:
-        stats.update(retrieved_pairs=sum(r["retrieved"] for r in found), exact_pairs=int(len(q)), encoded=encoded, rescored=sum(r["encoded"] for r in scored),
+        stats.update(duplicate_overlap=duplicate_overlap(ov, f1, config.threshold),
+                     retrieved_pairs=sum(r["retrieved"] for r in found), exact_pairs=int(len(q)), encoded=encoded, rescored=sum(r["encoded"] for r in scored),
                      clusters=int(len(centroids)), score_tasks=len(tasks))
     out = keep_first(list(decide), q, c, f1, config.threshold, kept)
     if stats is not None:

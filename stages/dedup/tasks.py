@@ -114,7 +114,8 @@ class RetrieveTask:
     """Step 2 for block ``b``: the candidate pairs of its scenes among the blocks up to it (the pooled-cosine
     top ``candidates`` at ``gate``, then those whose word overlap reaches ``overlap``), and the cluster of
     each of its scenes (the nearest of ``centroids``); kept in ``work`` so a resumed run reuses them.
-    ``retrieved``: the pairs before the overlap gate."""
+    ``retrieved``: the pairs before the overlap gate; ``ov``: each kept pair's word overlap (float32; NaN
+    when ``overlap`` is 0 and none is computed)."""
 
     b: int
     fingerprint: str
@@ -130,20 +131,23 @@ class RetrieveTask:
         done = work / f"pairs-{self.b:05d}.json"
         if _record(done).get("fingerprint") == self.fingerprint:
             with np.load(work / f"pairs-{self.b:05d}.npz") as z:
-                return {"b": self.b, "q": z["q"], "c": z["c"], "cluster": z["cluster"], "retrieved": int(z["retrieved"])}
+                return {"b": self.b, "q": z["q"], "c": z["c"], "ov": z["ov"], "cluster": z["cluster"],
+                        "retrieved": int(z["retrieved"])}
         q = np.load(work / f"block-{self.b:05d}.npy")
         rows, cols = retrieve(q, self.b * self.block, lambda p: np.load(work / f"block-{p:05d}.npy"), self.b,
                               self.block, self.candidates, self.gate)
         retrieved = len(rows)
+        ov = np.full(len(rows), np.nan, np.float32)  # NaN: not computed (no overlap gate)
         if self.overlap > 0 and retrieved:
-            keep = overlaps(rows, cols, self.block, _BlockKeys(work)) >= self.overlap
-            rows, cols = rows[keep], cols[keep]
+            ov = overlaps(rows, cols, self.block, _BlockKeys(work))
+            keep = ov >= self.overlap
+            rows, cols, ov = rows[keep], cols[keep], ov[keep].astype(np.float32)
         cluster = nearest_centroid(q, self.centroids)
         tmp = work / f".pairs-{self.b:05d}.tmp-{os.getpid()}.npz"
-        np.savez(tmp, q=rows, c=cols, cluster=cluster, retrieved=np.int64(retrieved))
+        np.savez(tmp, q=rows, c=cols, ov=ov, cluster=cluster, retrieved=np.int64(retrieved))
         os.replace(tmp, work / f"pairs-{self.b:05d}.npz")
         _commit(done, {"fingerprint": self.fingerprint})
-        return {"b": self.b, "q": rows, "c": cols, "cluster": cluster, "retrieved": retrieved}
+        return {"b": self.b, "q": rows, "c": cols, "ov": ov, "cluster": cluster, "retrieved": retrieved}
 
 
 class _BlockKeys:

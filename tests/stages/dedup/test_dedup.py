@@ -219,12 +219,26 @@ def test_the_overlap_gate_scores_fewer_pairs_and_drops_the_same_scenes():
     config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.8)
     gated = keep_first_texts(texts, config, encoder=Bow(), stats=stats)
     assert stats["retrieved_pairs"] == 6 and stats["exact_pairs"] == 2
+    assert stats["duplicate_overlap"] == pytest.approx(0.875)  # both scored pairs, F1 0.875 > 0.85, share 7/8
     ref, pairs = decide(texts)
     assert pairs == 6
     assert [d.kept for d in gated] == [d.kept for d in ref] == [True, False, True, True]
     assert (gated[1].nearest, gated[1].score) == (ref[1].nearest, ref[1].score) == (0, pytest.approx(0.875))
     # C's only kept candidate above the gate was B, which is dropped: no nearest, where all pairs give A's 0.75
     assert gated[2].nearest is None and (ref[2].nearest, ref[2].score) == (0, pytest.approx(0.75))
+
+
+def test_the_closest_duplicates_overlap_and_the_warning_by_hand():
+    from stages.dedup.steps import OVERLAP_MARGIN, duplicate_overlap, overlap_warning
+
+    # pairs above 0.85 overlap 0.9 and 0.6; 0.62 scores 0.85 (not above), the NaN one was not gated
+    ov = np.array([0.9, 0.6, 0.62, np.nan], np.float32)
+    assert duplicate_overlap(ov, np.array([0.9, 0.86, 0.85, 0.99]), 0.85) == pytest.approx(0.6)
+    assert duplicate_overlap(ov, np.array([0.5, 0.5, 0.85, 0.99]), 0.85) is None
+    assert OVERLAP_MARGIN == 0.05
+    assert "0.600" in overlap_warning(0.6, 0.56) and "dedup.overlap (0.56)" in overlap_warning(0.6, 0.56)
+    assert overlap_warning(0.61, 0.55) is None and overlap_warning(None, 0.55) is None
+    assert overlap_warning(0.6, 0.0) is None  # no gate: nothing to warn about
 
 
 def test_keep_first_by_hand():
@@ -378,7 +392,7 @@ def test_stage_matches_find_duplicates_and_resumes_to_the_same_bytes(tmp_path, e
 
     run = RunParams(seed=4, chunk_size=4)
     run_stage(ScenesStage(ScenesConfig(num_scenes=24), run), tmp_path, progress=False)
-    # template scenes rarely reach 0.85: lower it, with no gates (the overlap gate's 0.5 is set for the
+    # template scenes rarely reach 0.85: lower it, with no gates (the overlap gate's 0.55 is set for the
     # 0.85 threshold); blocks of 5 scenes across chunks of 4
     config = DedupConfig(threshold=0.5, candidates=3, gate=-1.0, overlap=0.0, block=5)
     s = run_stage(DedupStage(config, run), tmp_path, progress=False)
