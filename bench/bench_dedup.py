@@ -5,7 +5,7 @@ Usage (from the repository root)::
 
     OMP_NUM_THREADS=1 python bench/bench_dedup.py [--n 100000] [--workers 1,2] [--reference bbc70d1]
                                                   [--growth 200000] [--ref 2000] [--tiles]
-                                                  [--overlap 0.5] [--baseline-overlap 0]
+                                                  [--overlap 0.55] [--baseline-overlap 0]
 
 Scenes are template scenes (``TemplateBackend``, scene i drawn with ``default_rng([seed, i])``); a share
 ``--dup`` of them is replaced by an edited copy of an earlier scene (the same text; words swapped,

@@ -53,13 +53,19 @@ earlier scenes are closer, or if its word overlap is below ``overlap``. The over
 cosines from 0.755 up (0.1% of them below 0.785, 1% below 0.840), so the 0.75 gate sits just under the
 lowest: raising it to 0.77 would have cost 2 of the 9,317 drops and a third of step 3's encodings, to
 0.80 20 drops (an ad-hoc count from that run's scored pairs). Of the 418,777 pairs retrieved there (4.2 a
-scene), 97% scored below 0.85; the 11,501 above had a word overlap from 0.606 up, and no pair below 0.5
-scored above 0.803. The 0.5 overlap gate keeps 111,545 of the pairs (27%), in which 66% of the scenes
-take part instead of 86%, and keep-first over them drops the same 9,317 scenes against the same sources
-(recall and precision 1.0; 0.45-0.6 do too); step 3 then encodes 0.79 scenes a scene instead of 1.33
-(0.46, 0.61, 0.79 at 25,000, 50,000, 100,000 scenes, against 0.81, 1.04, 1.33). The price: a kept scene's
-``nearest_id`` is its best kept candidate among the pairs kept, so 37,188 kept scenes have one instead of
-60,428. ``bench/bench_dedup.py`` measures recall and precision against the previous implementation
+scene), 97% scored below 0.85; the 11,501 above had a word overlap from 0.606 up, and no pair below 0.55
+scored above 0.823 (below 0.5: 0.803). The 0.55 overlap gate keeps 45,427 of the pairs (11%), in which
+45% of the scenes take part instead of 86%, and keep-first over them drops the same 9,317 scenes against
+the same sources (recall and precision 1.0; 0.45-0.6 do too); step 3 then encodes 0.48 scenes a scene
+instead of 1.33 (0.30, 0.38, 0.48 at 25,000, 50,000, 100,000 scenes, against 0.81, 1.04, 1.33 without
+the gate and 0.46, 0.61, 0.79 at 0.5). ``bench/bench_dedup_graph.py`` gives these figures: it scores every
+retrieved pair once and applies each gate to that graph. The price: a kept scene's ``nearest_id`` is its
+best kept candidate among the pairs kept, so 18,585 of the 90,683 kept scenes have one, against 60,428
+without the gate. The margin is the text's: the stage logs a warning when a run's closest near-duplicate
+(the lowest word overlap of a scored pair above the threshold, :func:`~stages.dedup.steps.duplicate_overlap`)
+is within 0.05 of the gate, the sign that pairs below the gate may be near-duplicates too (0.606 against
+0.55 here); text that paraphrases more than the templates may need the gate lower.
+``bench/bench_dedup.py`` measures recall and precision against the previous implementation
 (top-16 earlier kept scenes, no gate) and against all pairs. ``gate = -1, overlap = 0, candidates = 0``
 scores every earlier scene: the all-pairs rule itself, O(N^2) pairs.
 
@@ -130,7 +136,8 @@ class DedupConfig:
 
 
 def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Encoder | None = None, executor=None,
-                     work_dir: str | None = None, stats: dict | None = None) -> list[Decision]:
+                     work_dir: str | None = None, stats: dict | None = None, graph: dict | None = None
+                     ) -> list[Decision]:
     """The keep-first decision of every text (module docstring), in blocks of ``config.block``: what the
     stage decides for the same texts. ``encoder``: used in this process (default: one built from
     ``config``; with ``idf``, weights over ``texts``); ``executor``: a :mod:`pipeline.executors` executor
@@ -138,7 +145,7 @@ def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Enco
     ``work_dir``: where the scratch folder is made (default: the system temp dir). ``stats``, if given,
     receives ``retrieved_pairs``, ``exact_pairs``, ``encoded``, ``rescored`` (scenes encoded again to
     score), ``clusters``, ``score_tasks``, ``duplicate_overlap`` (:func:`~stages.dedup.steps.duplicate_overlap`)
-    and ``kept``."""
+    and ``kept``; ``graph``, if given, the scored pairs (:func:`~stages.dedup.steps.run_steps`)."""
     from pipeline.config import RunParams
     from pipeline.executors import SerialExecutor
 
@@ -155,7 +162,7 @@ def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Enco
             return executor.map(stage, Path(tmp), Path(tmp), tasks, ordered=True)
 
         decided = run_steps(sources, len(texts), config, Path(tmp) / "work", run_map, idf, "keep_first_texts",
-                            range(len(texts)), np.zeros(len(texts), bool), stats)
+                            range(len(texts)), np.zeros(len(texts), bool), stats, graph)
     return [decided[i] for i in range(len(texts))]
 
 

@@ -73,9 +73,13 @@ def overlap_warning(closest: float | None, overlap: float) -> str | None:
 
 
 def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Path, run_map, idf: tuple | None,
-         base_fp: str, decide: Sequence[int], kept: np.ndarray, stats: dict | None = None) -> dict[int, Decision]:
+         base_fp: str, decide: Sequence[int], kept: np.ndarray, stats: dict | None = None,
+         graph: dict | None = None) -> dict[int, Decision]:
     """Steps 1-4 over blocks of ``config.block`` positions (``sources[b]``: block b's texts), deciding the
-    positions ``decide`` (increasing; the others up to the last of them are decided already in ``kept``)."""
+    positions ``decide`` (increasing; the others up to the last of them are decided already in ``kept``).
+    ``graph``, if given, receives the scored pairs sorted by (q, c) (``q``, ``c`` positions, ``f1``, ``ov``:
+    their word overlap, computed whatever ``config.overlap``), each scene's ``cluster`` and ``pooled``
+    embeddings (n, D): what ``bench/bench_dedup_graph.py`` analyses."""
     if not len(decide):
         return {}
     work.mkdir(parents=True, exist_ok=True)
@@ -90,10 +94,11 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     sample = np.concatenate([np.load(work / f"block-{b:05d}.npy") for b in range((m + block - 1) // block)])[:m]
     centroids = kmeans(sample, min(max(1, round(seen / config.cluster_scenes)), max(1, m // 8)))
     blocks = sorted({p // block for p in decide})
-    fp = fingerprint([base_fp, "retrieve-ov", config.candidates, config.gate, config.overlap,
+    measure = graph is not None
+    fp = fingerprint([base_fp, "retrieve-ov", config.candidates, config.gate, config.overlap, measure,
                       hashlib.sha256(centroids.tobytes()).hexdigest()])
     found = list(run_map([RetrieveTask(b, fingerprint([fp, enc_fp[: b + 1]]), str(work), block, config.candidates,
-                                       config.gate, centroids, config.overlap) for b in blocks]))
+                                       config.gate, centroids, config.overlap, measure) for b in blocks]))
     q = np.concatenate([r["q"] for r in found]) if found else np.zeros(0, np.int64)
     c = np.concatenate([r["c"] for r in found]) if found else np.zeros(0, np.int64)
     ov = np.concatenate([r["ov"] for r in found]) if found else np.zeros(0, np.float32)
@@ -115,6 +120,9 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
         stats.update(duplicate_overlap=duplicate_overlap(ov, f1, config.threshold),
                      retrieved_pairs=sum(r["retrieved"] for r in found), exact_pairs=int(len(q)), encoded=encoded, rescored=sum(r["encoded"] for r in scored),
                      clusters=int(len(centroids)), score_tasks=len(tasks))
+    if graph is not None:
+        graph.update(q=q, c=c, f1=f1, ov=ov, cluster=cluster,
+                     pooled=np.concatenate([np.load(work / f"block-{b:05d}.npy") for b in range(last + 1)])[:n])
     out = keep_first(list(decide), q, c, f1, config.threshold, kept)
     if stats is not None:
         stats["kept"] = int(kept[: n].sum())

@@ -115,7 +115,7 @@ class RetrieveTask:
     top ``candidates`` at ``gate``, then those whose word overlap reaches ``overlap``), and the cluster of
     each of its scenes (the nearest of ``centroids``); kept in ``work`` so a resumed run reuses them.
     ``retrieved``: the pairs before the overlap gate; ``ov``: each kept pair's word overlap (float32; NaN
-    when ``overlap`` is 0 and none is computed)."""
+    when ``overlap`` is 0 and ``measure`` is not set: none is computed)."""
 
     b: int
     fingerprint: str
@@ -125,6 +125,7 @@ class RetrieveTask:
     gate: float
     centroids: np.ndarray
     overlap: float = 0.0
+    measure: bool = False  # compute every pair's word overlap even when ``overlap`` is 0
 
     def run(self, state: WorkerState) -> dict:
         work = Path(self.work)
@@ -138,7 +139,7 @@ class RetrieveTask:
                               self.block, self.candidates, self.gate)
         retrieved = len(rows)
         ov = np.full(len(rows), np.nan, np.float32)  # NaN: not computed (no overlap gate)
-        if self.overlap > 0 and retrieved:
+        if (self.overlap > 0 or self.measure) and retrieved:
             ov = overlaps(rows, cols, self.block, _BlockKeys(work))
             keep = ov >= self.overlap
             rows, cols, ov = rows[keep], cols[keep], ov[keep].astype(np.float32)

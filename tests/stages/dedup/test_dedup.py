@@ -241,6 +241,18 @@ def test_the_closest_duplicates_overlap_and_the_warning_by_hand():
     assert overlap_warning(0.6, 0.0) is None  # no gate: nothing to warn about
 
 
+def test_the_graph_carries_every_scored_pair_with_its_overlap_measured_even_without_the_gate():
+    # bag of words of distinct words: the word overlap (Dice) of two scenes equals their F1 (see above)
+    texts = [A, B, C, D]
+    graph = {}
+    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.0)
+    keep_first_texts(texts, config, encoder=Bow(), graph=graph)
+    assert graph["q"].tolist() == [1, 2, 2, 3, 3, 3] and graph["c"].tolist() == [0, 0, 1, 0, 1, 2]
+    assert graph["f1"] == pytest.approx([0.875, 0.75, 0.875, 0, 0, 0])
+    assert graph["ov"] == pytest.approx(graph["f1"])
+    assert graph["pooled"].shape == (4, len(WORDS)) and graph["cluster"].shape == (4,)
+
+
 def test_keep_first_by_hand():
     # pairs (q, c, f1) sorted by (q, c); scene 1 drops against 0; 2's best kept candidate is 0 (1 is dropped)
     q, c, f1 = np.array([1, 2, 2, 3]), np.array([0, 0, 1, 2]), np.array([0.9, 0.6, 0.95, 0.86])
