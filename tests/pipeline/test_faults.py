@@ -297,8 +297,9 @@ def test_llm_server_dies_mid_batch_then_a_rerun_resumes_to_the_same_bytes(code, 
             _llm_run(url, broken)
         msg = str(info.value)
         assert url in msg and "after 3 tries" in msg and "rerun to resume" in msg, msg
-        # the client saw the connection close (drop) or be refused (the server stopped listening)
-        assert "RemoteProtocolError" in msg or (how == "die" and "ConnectError" in msg), msg
+        # the client saw the connection close (drop), or be refused or reset (the server stopped
+        # listening: a request already on an open connection reads a reset, a later one is refused)
+        assert "RemoteProtocolError" in msg or (how == "die" and ("ConnectError" in msg or "ReadError" in msg)), msg
         store = ChunkStore(broken / "scenes")
         assert store.chunks() == [0]  # the finished chunk stays, the interrupted one is not written
         assert len(_cache(broken / "scenes")) == 6  # every answered request is kept
