@@ -18,7 +18,10 @@ threshold and some above.
    run (the sum of the proportional set sizes of the process and its workers, sampled every 0.2 s: a
    page the forked workers share counts once), peak scratch (the
    work folder, sampled every 0.2 s), exact BERTScore evaluations, scenes encoded again to score; the
-   decisions of every worker count must be identical (exit status 1 otherwise).
+   decisions of every worker count must be identical (exit status 1 otherwise). Under each run, its
+   steps: the wall time of each and, for the steps run as tasks (encode, retrieve, score), the tasks'
+   summed busy seconds, so what each step costs a scene and how well it kept the workers busy are read
+   off directly (``stats["steps"]``).
    ``--baseline-overlap X``: then the same N scenes once more on the most workers with ``dedup.overlap``
    X (0: no overlap gate): its time against the first run's, and the recall and precision of the first
    run's drops against its drops.
@@ -54,6 +57,7 @@ if ROOT not in sys.path:
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 
 from stages.dedup import DedupConfig, Encoder, bertscore_f1, find_duplicates  # noqa: E402
+from stages.dedup.steps import steps_line  # noqa: E402
 from stages.scenes import ScenesConfig  # noqa: E402
 from stages.scenes.template import TemplateBackend  # noqa: E402
 
@@ -322,6 +326,8 @@ def main(argv=None) -> int:
                          f"{r['rss_worker'] if w > 1 else 0:13.0f} {r['pss_peak'] / 2**20:7.0f} {r['scratch_peak'] / 1e6:10.1f} "
                          f"{r['scratch_peak'] / args.n:7.0f} {st['retrieved_pairs']:10,d} {st['exact_pairs']:11,d} {st['rescored']:9,d} "
                          f"{st['clusters']:8d} {len(r['found']):7d} {_ov(st):>6} {str(same):>5}")
+        for w, r in runs.items():
+            lines.append(f"    steps, {w} worker{'s' if w > 1 else ''}: {steps_line(r['stats']['steps'])}")
         if args.baseline_overlap is not None:
             w = max(runs)
             i = common.index("--overlap")
@@ -346,7 +352,8 @@ def main(argv=None) -> int:
                       f"scratch {big['scratch_peak'] / 1e6:.1f} MB = {big['scratch_peak'] / args.growth:.0f} B/scene; "
                       f"{big['stats']['exact_pairs']:,d} exact evals, {big['stats']['rescored']:,d} rescored, "
                       f"{len(big['found'])} dropped, {args.growth - len(big['found'])} kept, "
-                      f"lowest word overlap of a pair above the threshold {_ov(big['stats'])}"]
+                      f"lowest word overlap of a pair above the threshold {_ov(big['stats'])}",
+                      f"    steps, {w} workers: {steps_line(big['stats']['steps'])}"]
         if args.reference:
             ref = _sub(common + ["--reference-one", "--reference", args.reference, "--ref-k", str(args.ref_k),
                                  "--workers", args.workers])

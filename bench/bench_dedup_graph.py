@@ -47,7 +47,8 @@ for p in (ROOT, os.path.join(ROOT, "bench")):
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 
-from stages.dedup import DedupConfig, keep_first, kmeans, nearest_centroid, spread_labels  # noqa: E402
+from stages.dedup import DedupConfig, keep_first, kmeans, nearest_centroid  # noqa: E402
+from stages.dedup.steps import cluster_count, score_groups  # noqa: E402
 
 GRAPH_KEYS = ("q", "c", "f1", "ov", "pooled")
 
@@ -84,7 +85,7 @@ def step3_encodings(q, c, cluster) -> int:
     ``spread_labels``, each group encoding the scenes of its pairs once."""
     if not len(q):
         return 0
-    group = spread_labels(q, c, cluster)[q].astype(np.int64)
+    group = score_groups(q, c, cluster).astype(np.int64)
     n = int(max(q.max(), c.max())) + 1
     return len(np.unique(np.concatenate([group * n + q, group * n + c])))
 
@@ -93,8 +94,7 @@ def clusters_of(pooled: np.ndarray, config: DedupConfig) -> np.ndarray:
     """Each scene's cluster as a run on these scenes makes it (``run_steps``)."""
     s = len(pooled)
     m = min(s, config.sample_scenes)
-    k = min(max(1, round(s / config.cluster_scenes)), max(1, m // 8))
-    return nearest_centroid(pooled, kmeans(pooled[:m], k))
+    return nearest_centroid(pooled, kmeans(pooled[:m], cluster_count(s, m, config)))
 
 
 def analyse(graph: dict, sizes: list[int], overlaps: list[float], config: DedupConfig) -> list[str]:

@@ -96,7 +96,7 @@ from pipeline.stage import WholeContext, WholeInputStage
 from pipeline.store import fingerprint
 from stages.dedup.encoder import Encoded, Encoder, bertscore_f1
 from stages.dedup.retrieval import kmeans, nearest_centroid, retrieve, spread_labels, word_overlap, wordpiece_keys
-from stages.dedup.steps import Decision, keep_first, overlap_warning, run_steps
+from stages.dedup.steps import Decision, keep_first, overlap_warning, run_steps, steps_line
 from stages.dedup.tasks import BlockSource
 
 __all__ = ["DedupConfig", "DedupStage", "Decision", "Encoded", "Encoder", "bertscore_f1", "find_duplicates",
@@ -114,7 +114,7 @@ class DedupConfig:
     candidates: int = 16  # exact BERTScore on at most the k nearest earlier scenes; 0 = all that reach the gate
     gate: float = 0.75  # ... whose pooled cosine is at least this; -1 = no gate (with candidates 0: all pairs)
     overlap: float = 0.55  # ... and whose wordpiece multisets' Dice coefficient is at least this; 0 = no such gate
-    block: int = 2048  # scenes per encode / retrieve task
+    block: int = 1024  # scenes per encode / retrieve task
     cluster_scenes: int = 2048  # scenes per cluster of the exact scoring (k-means on the pooled embeddings)
     sample_scenes: int = 32768  # k-means runs on the first this many scenes
     batch_size: int = 64  # sentences (of one token length) per encoder forward pass
@@ -144,8 +144,8 @@ def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Enco
     for the tasks, whose workers build their own encoder from ``config`` (default: this process).
     ``work_dir``: where the scratch folder is made (default: the system temp dir). ``stats``, if given,
     receives ``retrieved_pairs``, ``exact_pairs``, ``encoded``, ``rescored`` (scenes encoded again to
-    score), ``clusters``, ``score_tasks``, ``duplicate_overlap`` (:func:`~stages.dedup.steps.duplicate_overlap`)
-    and ``kept``; ``graph``, if given, the scored pairs (:func:`~stages.dedup.steps.run_steps`)."""
+    score), ``clusters``, ``score_tasks``, ``duplicate_overlap`` (:func:`~stages.dedup.steps.duplicate_overlap`),
+    ``kept`` and ``steps`` (each step's wall time and its tasks' busy seconds); ``graph``, if given, the scored pairs (:func:`~stages.dedup.steps.run_steps`)."""
     from pipeline.config import RunParams
     from pipeline.executors import SerialExecutor
 
@@ -252,6 +252,7 @@ class DedupStage(WholeInputStage):
         decisions = run_steps(sources, n, self.config, work, ctx.map, idf, base, decide, kept, stats)
         ctx.log(f"dedup: {n} scenes, {stats['exact_pairs']} exact pairs, {stats['rescored']} scenes encoded again "
                 f"for scoring")
+        ctx.log(f"dedup: steps (wall/tasks' busy seconds): {steps_line(stats['steps'])}")
         warning = overlap_warning(stats["duplicate_overlap"], self.config.overlap)
         if warning:
             ctx.log(warning)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -72,6 +73,17 @@ def overlap_warning(closest: float | None, overlap: float) -> str | None:
             f"too; lower dedup.overlap for this text (0 turns the gate off)")
 
 
+def cluster_count(seen: int, sample: int, config: DedupConfig) -> int:
+    """How many k-means clusters a run that has seen ``seen`` scenes makes from its ``sample`` first ones:
+    one per ``config.cluster_scenes`` scenes, at least 1, and at most one per 8 sampled scenes."""
+    return min(max(1, round(seen / config.cluster_scenes)), max(1, sample // 8))
+
+
+def score_groups(q: np.ndarray, c: np.ndarray, cluster: np.ndarray) -> np.ndarray:
+    """Step 3's group of each pair (q, c): its query's cluster after :func:`spread_labels` over the pairs."""
+    return spread_labels(q, c, cluster)[q]
+
+
 def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Path, run_map, idf: tuple | None,
          base_fp: str, decide: Sequence[int], kept: np.ndarray, stats: dict | None = None,
          graph: dict | None = None) -> dict[int, Decision]:
@@ -83,22 +95,26 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     if not len(decide):
         return {}
     work.mkdir(parents=True, exist_ok=True)
+    clock = _Clock()
     block = config.block
     last = max(decide) // block
     enc_fp = [fingerprint([base_fp, "encode", b, s.texts, s.segments]) for b, s in enumerate(sources[:last + 1])]
-    encoded = sum(r["encoded"] for r in run_map([EncodeTask(b, enc_fp[b], str(work), sources[b])
-                                                 for b in range(last + 1)]))
+    done = list(run_map([EncodeTask(b, enc_fp[b], str(work), sources[b]) for b in range(last + 1)]))
+    encoded = sum(r["encoded"] for r in done)
+    clock.lap("encode", done)
     # clusters: k-means on the first sample_scenes pooled embeddings (blocks in order)
     seen = min(n, (last + 1) * block)
     m = min(seen, config.sample_scenes)
     sample = np.concatenate([np.load(work / f"block-{b:05d}.npy") for b in range((m + block - 1) // block)])[:m]
-    centroids = kmeans(sample, min(max(1, round(seen / config.cluster_scenes)), max(1, m // 8)))
+    centroids = kmeans(sample, cluster_count(seen, m, config))
+    clock.lap("cluster")
     blocks = sorted({p // block for p in decide})
     measure = graph is not None
     fp = fingerprint([base_fp, "retrieve-ov", config.candidates, config.gate, config.overlap, measure,
                       hashlib.sha256(centroids.tobytes()).hexdigest()])
     found = list(run_map([RetrieveTask(b, fingerprint([fp, enc_fp[: b + 1]]), str(work), block, config.candidates,
                                        config.gate, centroids, config.overlap, measure) for b in blocks]))
+    clock.lap("retrieve", found)
     q = np.concatenate([r["q"] for r in found]) if found else np.zeros(0, np.int64)
     c = np.concatenate([r["c"] for r in found]) if found else np.zeros(0, np.int64)
     ov = np.concatenate([r["ov"] for r in found]) if found else np.zeros(0, np.float32)
@@ -107,12 +123,14 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
         cluster[r["b"] * block: r["b"] * block + len(r["cluster"])] = r["cluster"]
     # step 3, by group of the query: the clusters, moved towards the scenes' partners (spread_labels); a
     # pair's candidate from another group is encoded there too
-    group = spread_labels(q, c, cluster)[q]
+    group = score_groups(q, c, cluster)
     order = np.lexsort((c, q, group))
     q, c, ov, group = q[order], c[order], ov[order], group[order]
     bounds = np.flatnonzero(np.diff(np.concatenate([[-1], group, [-2]]))) if len(q) else np.zeros(1, np.int64)
     tasks = [ScoreTask(int(group[a]), str(work), block, q[a:z], c[a:z], idf) for a, z in zip(bounds[:-1], bounds[1:])]
+    clock.lap("group")
     scored = list(run_map(tasks))
+    clock.lap("score", scored)
     f1 = np.concatenate([r["f1"] for r in scored]) if scored else np.zeros(0)
     order = np.lexsort((c, q))
     q, c, ov, f1 = q[order], c[order], ov[order], f1[order]
@@ -124,6 +142,37 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
         graph.update(q=q, c=c, f1=f1, ov=ov, cluster=cluster,
                      pooled=np.concatenate([np.load(work / f"block-{b:05d}.npy") for b in range(last + 1)])[:n])
     out = keep_first(list(decide), q, c, f1, config.threshold, kept)
+    clock.lap("decide")
     if stats is not None:
-        stats["kept"] = int(kept[: n].sum())
+        stats.update(kept=int(kept[: n].sum()), steps=clock.steps)
     return out
+
+
+def steps_line(steps: dict[str, dict[str, float]]) -> str:
+    """The steps' times (``stats["steps"]``) in one line: ``name wall s`` and, for a step run as tasks,
+    ``wall/busy s (tasks, longest s)``: the tasks' summed busy seconds (over the wall time: how many
+    workers the step kept busy), how many tasks and the longest one."""
+    return ", ".join(f"{k} {v['wall']:.1f} s" if not v["tasks"] else
+                     f"{k} {v['wall']:.1f}/{v['busy']:.1f} s ({v['tasks']} task{'s' if v['tasks'] > 1 else ''}, "
+                     f"longest {v['longest']:.1f} s)"
+                     for k, v in steps.items())
+
+
+class _Clock:
+    """Each step's wall time in the stage's process and, for the steps run as tasks, the tasks' summed
+    busy seconds (``busy`` in their results), the longest task's and the number of tasks: ``steps``
+    {name: {"wall", "busy", "longest", "tasks"}}. For the steps the stage's process runs itself (cluster,
+    group, decide) busy and longest are the wall time and tasks 0. On W workers a step takes at least
+    max(busy / W, longest)."""
+
+    def __init__(self):
+        self.steps: dict[str, dict[str, float]] = {}
+        self._t = time.perf_counter()
+
+    def lap(self, name: str, results: Sequence[dict] | None = None) -> None:
+        now = time.perf_counter()
+        wall = now - self._t
+        busy = [wall] if results is None else [r["busy"] for r in results]
+        self.steps[name] = {"wall": wall, "busy": float(sum(busy)), "longest": max(busy, default=0.0),
+                            "tasks": 0 if results is None else len(busy)}
+        self._t = now

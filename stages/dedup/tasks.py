@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -92,10 +93,11 @@ class EncodeTask:
     source: BlockSource
 
     def run(self, state: WorkerState) -> dict:
+        t0 = time.perf_counter()
         work = Path(self.work)
         done = work / f"block-{self.b:05d}.json"
         if _record(done).get("fingerprint") == self.fingerprint and (work / f"block-{self.b:05d}.npy").exists():
-            return {"b": self.b, "encoded": 0}
+            return {"b": self.b, "encoded": 0, "busy": time.perf_counter() - t0}
         texts = self.source.read(state.data_dir, state.stage.upstream)
         state.stage.ensure_setup()
         encoder = state.stage.encoder
@@ -106,7 +108,7 @@ class EncodeTask:
         _save_npy(work / f"keys-{self.b:05d}.offsets.npy", offsets)
         _save_texts(work, self.b, texts)
         _commit(done, {"fingerprint": self.fingerprint, "n": len(texts)})  # the commit point, written last
-        return {"b": self.b, "encoded": len(texts)}
+        return {"b": self.b, "encoded": len(texts), "busy": time.perf_counter() - t0}
 
 
 @dataclass(frozen=True)
@@ -128,12 +130,13 @@ class RetrieveTask:
     measure: bool = False  # compute every pair's word overlap even when ``overlap`` is 0
 
     def run(self, state: WorkerState) -> dict:
+        t0 = time.perf_counter()
         work = Path(self.work)
         done = work / f"pairs-{self.b:05d}.json"
         if _record(done).get("fingerprint") == self.fingerprint:
             with np.load(work / f"pairs-{self.b:05d}.npz") as z:
                 return {"b": self.b, "q": z["q"], "c": z["c"], "ov": z["ov"], "cluster": z["cluster"],
-                        "retrieved": int(z["retrieved"])}
+                        "retrieved": int(z["retrieved"]), "busy": time.perf_counter() - t0}
         q = np.load(work / f"block-{self.b:05d}.npy")
         rows, cols = retrieve(q, self.b * self.block, lambda p: np.load(work / f"block-{p:05d}.npy"), self.b,
                               self.block, self.candidates, self.gate)
@@ -148,7 +151,8 @@ class RetrieveTask:
         np.savez(tmp, q=rows, c=cols, ov=ov, cluster=cluster, retrieved=np.int64(retrieved))
         os.replace(tmp, work / f"pairs-{self.b:05d}.npz")
         _commit(done, {"fingerprint": self.fingerprint})
-        return {"b": self.b, "q": rows, "c": cols, "ov": ov, "cluster": cluster, "retrieved": retrieved}
+        return {"b": self.b, "q": rows, "c": cols, "ov": ov, "cluster": cluster, "retrieved": retrieved,
+                "busy": time.perf_counter() - t0}
 
 
 class _BlockKeys:
@@ -184,13 +188,14 @@ class ScoreTask:
     idf: tuple[dict[int, float], float] | None = None
 
     def run(self, state: WorkerState) -> dict:
+        t0 = time.perf_counter()
         work = Path(self.work)
         stage = state.stage
         stage.ensure_setup()
         if self.idf is not None:
             stage.encoder.set_idf(self.idf)
         f1, encoded = score_pairs(stage.encoder, self.q, self.c, self.block, _BlockTexts(work))
-        return {"group": self.group, "f1": f1, "encoded": encoded}
+        return {"group": self.group, "f1": f1, "encoded": encoded, "busy": time.perf_counter() - t0}
 
 
 def score_pairs(encoder: Encoder, rows: np.ndarray, cols: np.ndarray, block: int, text

@@ -434,3 +434,19 @@ def test_stage_matches_find_duplicates_and_resumes_to_the_same_bytes(tmp_path, e
     s = run_stage(DedupStage(config, run), tmp_path, progress=False)
     assert s.computed_in == 12 and s.chunks_skipped == 3
     assert tree() == before
+
+
+def test_steps_are_timed_in_order_and_the_line_reads_them():
+    stats = {}
+    config = DedupConfig(threshold=0.85, candidates=64, block=2, gate=-1.0)
+    keep_first_texts([A, D, B, C, A], config, encoder=Bow(), stats=stats)
+    steps = stats["steps"]
+    assert list(steps) == ["encode", "cluster", "retrieve", "group", "score", "decide"]
+    assert all(v["wall"] >= 0 and 0 <= v["longest"] <= v["busy"] for v in steps.values())
+    assert steps["encode"]["tasks"] == steps["retrieve"]["tasks"] == 3  # blocks {0, 1}, {2, 3}, {4}
+    assert steps["score"]["tasks"] == stats["score_tasks"]
+    for k in ("cluster", "group", "decide"):  # run by the stage's process: busy is its wall time
+        assert steps[k]["busy"] == steps[k]["longest"] == steps[k]["wall"] and steps[k]["tasks"] == 0
+    line = dd.steps_line({"encode": {"wall": 10.0, "busy": 19.96, "longest": 4.04, "tasks": 5},
+                          "cluster": {"wall": 0.31, "busy": 0.31, "longest": 0.31, "tasks": 0}})
+    assert line == "encode 10.0/20.0 s (5 tasks, longest 4.0 s), cluster 0.3 s"
