@@ -51,6 +51,7 @@ dedup:                  # keep-first: stages/dedup.py states the rule and its co
   candidates: 16        # exact BERTScore on at most the 16 earlier scenes nearest by sentence embedding
   gate: 0.75            # ... among those at pooled cosine >= gate (-1 and candidates 0: all pairs, O(N^2))
   overlap: 0.55         # ... and wordpiece overlap (Dice) >= overlap (0: off; with gate -1, candidates 0: all pairs)
+  joint: 1.47           # ... and wordpiece overlap + pooled cosine >= joint (0: off; all pairs also needs it off)
   block: 1024           # scenes per encode / retrieve task (the tasks the executor spreads)
   cluster_scenes: 2048  # scenes per k-means cluster; the exact scores are computed cluster by cluster
   sample_scenes: 32768  # the k-means runs on the first this many scenes

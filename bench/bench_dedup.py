@@ -5,7 +5,8 @@ Usage (from the repository root)::
 
     OMP_NUM_THREADS=1 python bench/bench_dedup.py [--n 100000] [--workers 1,2] [--reference bbc70d1]
                                                   [--growth 200000] [--ref 2000] [--tiles]
-                                                  [--overlap 0.55] [--baseline-overlap 0]
+                                                  [--overlap 0.55] [--joint 1.47]
+                                                  [--baseline-overlap 0] [--baseline-joint 0]
 
 Scenes are template scenes (``TemplateBackend``, scene i drawn with ``default_rng([seed, i])``); a share
 ``--dup`` of them is replaced by an edited copy of an earlier scene (the same text; words swapped,
@@ -22,9 +23,9 @@ threshold and some above.
    steps: the wall time of each and, for the steps run as tasks (encode, retrieve, score), the tasks'
    summed busy seconds, so what each step costs a scene and how well it kept the workers busy are read
    off directly (``stats["steps"]``).
-   ``--baseline-overlap X``: then the same N scenes once more on the most workers with ``dedup.overlap``
-   X (0: no overlap gate): its time against the first run's, and the recall and precision of the first
-   run's drops against its drops.
+   ``--baseline-overlap X`` (``--baseline-joint X``): then the same N scenes once more on the most workers
+   with ``dedup.overlap`` (``dedup.joint``) X (0: that gate off): its time against the first run's, and
+   the recall and precision of the first run's drops against its drops.
    ``--growth M``: then M scenes once with the largest worker count: (time ratio) / (size ratio) from N,
    peak memory of the run, scratch, kept count.
 2. Reference (``--reference REV``): the keep-first implementation of commit REV (before the stage ran on
@@ -32,7 +33,7 @@ threshold and some above.
    equal to all-pairs) on the same N scenes: recall and precision of (1) against it, and its wall time.
 3. Accuracy (``--ref``): the all-pairs keep-first reference, computed with the exact F1 of every pair
    (``stages.dedup.bertscore_f1``; checked against ``bert_score.BERTScorer.score`` on a sample), against
-   the default configuration and the all-pairs configuration of the stage (``gate -1, overlap 0,
+   the default configuration and the all-pairs configuration of the stage (``gate -1, overlap 0, joint 0,
    candidates 0``).
 4. ``--tiles``: the retrieval's tile products in GFLOP/s and what they would take for a million scenes.
 """
@@ -258,8 +259,8 @@ def _sub(args: list[str]) -> dict:
     return result
 
 
-def _ov(stats: dict) -> str:
-    v = stats.get("duplicate_overlap")
+def _ov(stats: dict, key: str = "duplicate_overlap") -> str:
+    v = stats.get(key)
     return "-" if v is None else f"{v:.3f}"
 
 
@@ -274,9 +275,12 @@ def main(argv=None) -> int:
     ap.add_argument("--ref", type=int, default=2000, help="scenes of the all-pairs comparison (0: skip it)")
     ap.add_argument("--gate", type=float, default=DedupConfig.gate)
     ap.add_argument("--overlap", type=float, default=DedupConfig.overlap, help="dedup.overlap")
+    ap.add_argument("--joint", type=float, default=DedupConfig.joint, help="dedup.joint")
     ap.add_argument("--baseline-overlap", type=float, default=None,
                     help="also the scale run on the most workers with this dedup.overlap (0: off): its time and "
                          "the recall and precision of the first run's drops against it")
+    ap.add_argument("--baseline-joint", type=float, default=None,
+                    help="the same with this dedup.joint (0: off)")
     ap.add_argument("--candidates", type=int, default=DedupConfig.candidates)
     ap.add_argument("--block", type=int, default=DedupConfig.block)
     ap.add_argument("--cluster", type=int, default=DedupConfig.cluster_scenes, help="dedup.cluster_scenes")
@@ -288,8 +292,8 @@ def main(argv=None) -> int:
     ap.add_argument("--reference-one", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--out", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    config = DedupConfig(threshold=args.threshold, gate=args.gate, overlap=args.overlap, candidates=args.candidates,
-                         block=args.block, cluster_scenes=args.cluster, device="cpu")
+    config = DedupConfig(threshold=args.threshold, gate=args.gate, overlap=args.overlap, joint=args.joint,
+                         candidates=args.candidates, block=args.block, cluster_scenes=args.cluster, device="cpu")
     if args.one is not None:
         one_run(args.n, args.seed, args.dup, args.one, config, args.out)
         return 0
@@ -300,13 +304,13 @@ def main(argv=None) -> int:
 
     torch.set_num_threads(1)
     ok = True
-    lines = [f"dedup benchmark: threshold {args.threshold}, gate {args.gate}, overlap {args.overlap}, "
+    lines = [f"dedup benchmark: threshold {args.threshold}, gate {args.gate}, overlap {args.overlap}, joint {args.joint}, "
              f"candidates {args.candidates}, "
              f"block {args.block}, cluster_scenes {args.cluster}, OMP_NUM_THREADS="
              f"{os.environ.get('OMP_NUM_THREADS', 'unset')}, {os.cpu_count()} CPUs"]
     if args.n:
         common = ["--n", str(args.n), "--seed", str(args.seed), "--dup", str(args.dup), "--gate", str(args.gate),
-                  "--overlap", str(args.overlap), "--candidates", str(args.candidates), "--block", str(args.block), "--cluster", str(args.cluster),
+                  "--overlap", str(args.overlap), "--joint", str(args.joint), "--candidates", str(args.candidates), "--block", str(args.block), "--cluster", str(args.cluster),
                   "--threshold", str(args.threshold)]
         runs = {int(w): _sub(common + ["--one", w]) for w in args.workers.split(",")}
         first = next(iter(runs.values()))
@@ -316,7 +320,7 @@ def main(argv=None) -> int:
                       f"their source)",
                   f"  {'workers':>7} {'wall s':>8} {'speed-up':>8} {'RSS MB main':>11} {'RSS MB worker':>13} {'run MB':>7} "
                   f"{'scratch MB':>10} {'B/scene':>7} {'retrieved':>10} {'exact evals':>11} {'rescored':>9} "
-                  f"{'clusters':>8} {'dropped':>7} {'dup ov':>6} {'same':>5}"]
+                  f"{'clusters':>8} {'dropped':>7} {'dup ov':>6} {'dup joint':>9} {'same':>5}"]
         base = runs[min(runs)]["wall"]
         for w, r in runs.items():
             same = r["found"] == first["found"]
@@ -325,20 +329,24 @@ def main(argv=None) -> int:
             lines.append(f"  {w:7d} {r['wall']:8.1f} {base / r['wall']:8.2f} {r['rss_main']:11.0f} "
                          f"{r['rss_worker'] if w > 1 else 0:13.0f} {r['pss_peak'] / 2**20:7.0f} {r['scratch_peak'] / 1e6:10.1f} "
                          f"{r['scratch_peak'] / args.n:7.0f} {st['retrieved_pairs']:10,d} {st['exact_pairs']:11,d} {st['rescored']:9,d} "
-                         f"{st['clusters']:8d} {len(r['found']):7d} {_ov(st):>6} {str(same):>5}")
+                         f"{st['clusters']:8d} {len(r['found']):7d} {_ov(st):>6} {_ov(st, 'duplicate_joint'):>9} {str(same):>5}")
         for w, r in runs.items():
             lines.append(f"    steps, {w} worker{'s' if w > 1 else ''}: {steps_line(r['stats']['steps'])}")
-        if args.baseline_overlap is not None:
+        for name, value, mine in (("overlap", args.baseline_overlap, args.overlap),
+                                  ("joint", args.baseline_joint, args.joint)):
+            if value is None:
+                continue
             w = max(runs)
-            i = common.index("--overlap")
-            alt = _sub(common[:i + 1] + [str(args.baseline_overlap)] + common[i + 2:] + ["--one", str(w)])
+            i = common.index(f"--{name}")
+            alt = _sub(common[:i + 1] + [str(value)] + common[i + 2:] + ["--one", str(w)])
             recall, precision, diff = agreement(runs[w]["found"], alt["found"])
             st = alt["stats"]
-            lines.append(f"  overlap {args.baseline_overlap} instead, {w} workers: {alt['wall']:.1f} s "
-                         f"({alt['wall'] / runs[w]['wall']:.2f}x the time of overlap {args.overlap}), "
+            lines.append(f"  {name} {value} instead, {w} workers: {alt['wall']:.1f} s "
+                         f"({alt['wall'] / runs[w]['wall']:.2f}x the time of {name} {mine}), "
                          f"{st['exact_pairs']:,d} exact evals, {st['rescored']:,d} rescored, {len(alt['found'])} dropped; "
-                         f"overlap {args.overlap}'s drops against it: recall {recall:.5f}, precision {precision:.5f}, "
+                         f"{name} {mine}'s drops against it: recall {recall:.5f}, precision {precision:.5f}, "
                          f"max |dF1| {diff:.1e}")
+            lines.append(f"    steps, {w} workers: {steps_line(st['steps'])}")
             ok &= recall >= 0.999 and precision >= 0.999
         if args.growth:
             w = max(runs)
@@ -352,7 +360,8 @@ def main(argv=None) -> int:
                       f"scratch {big['scratch_peak'] / 1e6:.1f} MB = {big['scratch_peak'] / args.growth:.0f} B/scene; "
                       f"{big['stats']['exact_pairs']:,d} exact evals, {big['stats']['rescored']:,d} rescored, "
                       f"{len(big['found'])} dropped, {args.growth - len(big['found'])} kept, "
-                      f"lowest word overlap of a pair above the threshold {_ov(big['stats'])}",
+                      f"lowest word overlap of a pair above the threshold {_ov(big['stats'])}, "
+                      f"lowest word overlap + pooled cosine {_ov(big['stats'], 'duplicate_joint')}",
                       f"    steps, {w} workers: {steps_line(big['stats']['steps'])}"]
         if args.reference:
             ref = _sub(common + ["--reference-one", "--reference", args.reference, "--ref-k", str(args.ref_k),
@@ -376,18 +385,18 @@ def main(argv=None) -> int:
             f"accuracy: {args.ref} template scenes ({len(planted)} planted near-copies); all-pairs keep-first "
             f"drops {len(ref)} ({pairs:,d} pairs scored in {t_ref:.0f} s)",
             f"  exact F1 vs bert_score BERTScorer.score on 300 pairs: max |diff| = {f1_diff:.1e}",
-            f"  {'gate':>5} {'overlap':>7} {'k':>4} {'recall':>8} {'precision':>10} {'max |dF1|':>10} {'exact evals':>12} "
+            f"  {'gate':>5} {'overlap':>7} {'joint':>5} {'k':>4} {'recall':>8} {'precision':>10} {'max |dF1|':>10} {'exact evals':>12} "
             f"{'rescored':>9} {'s':>6}",
         ]
-        for gate, k, overlap in ((args.gate, args.candidates, args.overlap), (-1.0, 0, 0.0)):
+        for gate, k, overlap, joint in ((args.gate, args.candidates, args.overlap, args.joint), (-1.0, 0, 0.0, 0.0)):
             stats = {}
             t0 = time.perf_counter()
-            found = find_duplicates(texts, args.threshold, candidates=k, gate=gate, overlap=overlap, encoder=encoder,
-                                    block_size=args.block, stats=stats)
+            found = find_duplicates(texts, args.threshold, candidates=k, gate=gate, overlap=overlap, joint=joint,
+                                    encoder=encoder, block_size=args.block, stats=stats)
             dt = time.perf_counter() - t0
             recall, precision, diff = agreement(found, ref)
             ok &= recall >= (1.0 if gate <= -1 else 0.999) and precision >= (1.0 if gate <= -1 else 0.999)
-            lines.append(f"  {gate:5.2f} {overlap:7.2f} {k:4d} {recall:8.4f} {precision:10.4f} {diff:10.1e} {stats['exact_pairs']:12,d} "
+            lines.append(f"  {gate:5.2f} {overlap:7.2f} {joint:5.2f} {k:4d} {recall:8.4f} {precision:10.4f} {diff:10.1e} {stats['exact_pairs']:12,d} "
                          f"{stats['rescored']:9,d} {dt:6.1f}")
     if args.tiles:
         lines += tile_rates()

@@ -1,19 +1,22 @@
-"""Benchmark: dedup's candidate graph on N template scenes, and what each word-overlap gate makes of it.
+"""Benchmark: dedup's candidate graph on N template scenes, and what each word gate makes of it.
 
 Usage (from the repository root)::
 
     OMP_NUM_THREADS=1 python bench/bench_dedup_graph.py [--n 100000] [--workers 2] [--sizes 25000,50000]
-                                                        [--overlaps 0.45,0.5,0.55,0.6] [--save graph.npz]
-    python bench/bench_dedup_graph.py --load graph.npz [--sizes ...] [--overlaps ...]
+                                                        [--overlaps 0.45,0.5,0.55,0.6] [--joints 1.45,1.47,1.5]
+                                                        [--save graph.npz]
+    python bench/bench_dedup_graph.py --load graph.npz [--sizes ...] [--overlaps ...] [--joints ...]
 
 One dedup run (``stages.dedup.keep_first_texts`` on ``bench/bench_dedup.py``'s template scenes and
-planted near-copies, the default configuration with ``dedup.overlap`` 0, the word overlap of every pair
-measured) scores every pair that the pooled-cosine gate and the top-k retrieve: the reference the overlap
-gates are measured against. ``--save`` keeps that graph (pairs, F1, overlaps, pooled embeddings) and
-``--load`` analyses a saved one without the run.
+planted near-copies, the default configuration with ``dedup.overlap`` and ``dedup.joint`` 0, the word
+overlap of every pair measured) scores every pair that the pooled-cosine gate and the top-k retrieve: the
+reference the word gates are measured against. ``--save`` keeps that graph (pairs, F1, overlaps, pooled
+cosines, pooled embeddings) and ``--load`` analyses a saved one without the run (a graph saved without
+the cosines gets them from the pooled embeddings).
 
 Then for each size S (``--sizes`` and N: the first S scenes; a scene's candidates are earlier scenes, so
-their pairs are the ones a run on S scenes retrieves) and each overlap gate (0 = none):
+their pairs are the ones a run on S scenes retrieves), each overlap gate and each joint gate (word overlap
+plus pooled cosine; 0 = none; every joint gate with every overlap gate):
 
 - ``pairs/scene``: the pairs the gate keeps, a scene;
 - ``in pair``: the share of scenes in some kept pair (what step 3 must encode at the least);
@@ -23,7 +26,8 @@ their pairs are the ones a run on S scenes retrieves) and each overlap gate (0 =
 - ``dropped``, and ``recall`` / ``precision`` of the keep-first drops (dropped scene and the kept scene
   it duplicates) against those of every retrieved pair (gate 0);
 - ``max F1 cut``: the highest F1 among the pairs the gate removes (the margin under the threshold), and
-  ``min dup ov``: the lowest overlap of a pair above the threshold (the margin over the gate);
+  ``min dup ov`` and ``min dup joint``: the lowest overlap, and overlap plus cosine, of a pair above the
+  threshold that the gates keep (the margins over the gates);
 - ``nearest``: the kept scenes that have a ``nearest_id`` (a kept candidate among the pairs kept).
 
 The run costs what ``bench/bench_dedup.py`` with ``--overlap 0`` costs (at 100,000 scenes about 50
@@ -50,7 +54,7 @@ os.environ.setdefault("HF_HUB_OFFLINE", "1")
 from stages.dedup import DedupConfig, keep_first, kmeans, nearest_centroid  # noqa: E402
 from stages.dedup.steps import cluster_count, score_groups  # noqa: E402
 
-GRAPH_KEYS = ("q", "c", "f1", "ov", "pooled")
+GRAPH_KEYS = ("q", "c", "f1", "ov", "cos", "pooled")
 
 
 def run_graph(n: int, workers: int, seed: int, dup: float, config: DedupConfig) -> tuple[dict, float]:
@@ -97,29 +101,36 @@ def clusters_of(pooled: np.ndarray, config: DedupConfig) -> np.ndarray:
     return nearest_centroid(pooled, kmeans(pooled[:m], cluster_count(s, m, config)))
 
 
-def analyse(graph: dict, sizes: list[int], overlaps: list[float], config: DedupConfig) -> list[str]:
+def analyse(graph: dict, sizes: list[int], overlaps: list[float], config: DedupConfig,
+            joints: list[float] = ()) -> list[str]:
     q, c, f1, ov = graph["q"], graph["c"], graph["f1"], graph["ov"]
     if np.isnan(ov).any():
         raise SystemExit("the graph has pairs without a measured word overlap")
+    cos = graph.get("cos")
+    if cos is None:
+        cos = np.einsum("nd,nd->n", graph["pooled"][q], graph["pooled"][c])
+    joint = ov.astype(np.float64) + cos
     thr = config.threshold
-    lines = [f"  {'scenes':>7} {'overlap':>7} {'pairs/scene':>11} {'in pair':>7} {'E':>6} {'dropped':>7} "
-             f"{'recall':>8} {'precision':>9} {'max F1 cut':>10} {'min dup ov':>10} {'nearest':>7}"]
+    gates = [(0.0, 0.0)] + [(g, j) for g in overlaps if g > 0 for j in [0.0] + [x for x in joints if x > 0]]
+    lines = [f"  {'scenes':>7} {'overlap':>7} {'joint':>5} {'pairs/scene':>11} {'in pair':>7} {'E':>6} {'dropped':>7} "
+             f"{'recall':>8} {'precision':>9} {'max F1 cut':>10} {'min dup ov':>10} {'min dup joint':>13} {'nearest':>7}"]
     for s in sizes:
         within = q < s
         cluster = clusters_of(graph["pooled"][:s], config)
         ref, _ = drops(s, q[within], c[within], f1[within], thr)
-        for g in [0.0] + [x for x in overlaps if x > 0]:
-            m = within & (ov >= g)
+        for g, j in gates:
+            m = within & (ov >= g) & ((joint >= j) if j > 0 else True)
             cut = within & ~m
             got, nearest = drops(s, q[m], c[m], f1[m], thr)
-            same = sum(1 for i, j in got.items() if ref.get(i) == j)
+            same = sum(1 for i, d in got.items() if ref.get(i) == d)
             above = m & (f1 > thr)
             lines.append(
-                f"  {s:7d} {g:7.2f} {m.sum() / s:11.2f} {len(np.unique(np.concatenate([q[m], c[m]]))) / s:7.3f} "
+                f"  {s:7d} {g:7.2f} {j:5.2f} {m.sum() / s:11.2f} {len(np.unique(np.concatenate([q[m], c[m]]))) / s:7.3f} "
                 f"{step3_encodings(q[m], c[m], cluster) / s:6.3f} {len(got):7d} "
                 f"{same / len(ref) if ref else 1.0:8.5f} {same / len(got) if got else 1.0:9.5f} "
                 f"{f1[cut].max() if cut.any() else float('nan'):10.3f} "
-                f"{ov[above].min() if above.any() else float('nan'):10.3f} {nearest:7d}")
+                f"{ov[above].min() if above.any() else float('nan'):10.3f} "
+                f"{joint[above].min() if above.any() else float('nan'):13.3f} {nearest:7d}")
     return lines
 
 
@@ -129,6 +140,7 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--sizes", default="", help="smaller prefixes to analyse too, comma-separated")
     ap.add_argument("--overlaps", default="0.45,0.5,0.55,0.6", help="overlap gates to analyse, comma-separated")
+    ap.add_argument("--joints", default="1.45,1.47,1.5", help="joint gates to analyse with each, comma-separated")
     ap.add_argument("--gate", type=float, default=DedupConfig.gate)
     ap.add_argument("--candidates", type=int, default=DedupConfig.candidates)
     ap.add_argument("--threshold", type=float, default=DedupConfig.threshold)
@@ -137,11 +149,11 @@ def main(argv=None) -> int:
     ap.add_argument("--save", help="write the scored graph here (.npz)")
     ap.add_argument("--load", help="analyse this saved graph instead of running")
     args = ap.parse_args(argv)
-    config = DedupConfig(threshold=args.threshold, gate=args.gate, overlap=0.0, candidates=args.candidates,
+    config = DedupConfig(threshold=args.threshold, gate=args.gate, overlap=0.0, joint=0.0, candidates=args.candidates,
                          device="cpu")
     if args.load:
         with np.load(args.load) as z:
-            graph = {k: z[k] for k in GRAPH_KEYS}
+            graph = {k: z[k] for k in GRAPH_KEYS if k in z.files}
         head = f"graph of {len(graph['pooled'])} scenes from {args.load}"
     else:
         graph, wall = run_graph(args.n, args.workers, args.seed, args.dup, config)
@@ -156,7 +168,8 @@ def main(argv=None) -> int:
     overlaps = [float(x) for x in args.overlaps.split(",") if x]
     print(f"dedup graph: threshold {config.threshold}, gate {config.gate}, candidates {config.candidates}, "
           f"cluster_scenes {config.cluster_scenes}; {head}")
-    print("\n".join(analyse(graph, sizes, overlaps, config)))
+    joints = [float(x) for x in args.joints.split(",") if x]
+    print("\n".join(analyse(graph, sizes, overlaps, config, joints)))
     return 0
 
 

@@ -28,7 +28,9 @@ bit, do not depend on the chunk size, the workers or the executor), as tasks the
    two descriptions' wordpiece multisets overlap by at least ``dedup.overlap`` (Dice: 2 |A & B| / (|A| +
    |B|), CLS and SEP left out; :func:`word_overlap`), a few microseconds a pair: a description whose
    BERTScore F1 against another is above 0.85 shares most of its wordpieces with it, while the pooled
-   cosine alone lets through many pairs that share a topic and few words (below). The task also gives
+   cosine alone lets through many pairs that share a topic and few words (below); and only if the word
+   overlap plus the pooled cosine reaches ``dedup.joint``: the two gates alone are each set under the
+   lowest near-duplicate, but no near-duplicate is low on both (below). The task also gives
    each scene its cluster: the nearest of ``N / cluster_scenes`` centroids of a spherical k-means on the pooled
    embeddings of the first ``sample_scenes`` scenes (:func:`kmeans`, run here with no random draw).
 3. **Score** each group (:class:`ScoreTask`): the exact BERTScore F1 of every pair whose scene is in
@@ -47,27 +49,32 @@ bit, do not depend on the chunk size, the workers or the executor), as tasks the
 
 Exactness: the rule is applied exactly to the retrieved pairs; the clusters only group the work. A
 near-duplicate pair is missed only if its pooled cosine is below the gate, if more than ``candidates``
-earlier scenes are closer, or if its word overlap is below ``overlap``. The overlap gate is set for the
-0.85 threshold: lower it with the threshold (0 turns it off). On 100,000 template scenes
-(``bench/bench_dedup.py``'s, 10% planted near-copies) the 11,501 retrieved pairs above F1 0.85 had pooled
-cosines from 0.755 up (0.1% of them below 0.785, 1% below 0.840), so the 0.75 gate sits just under the
-lowest: raising it to 0.77 would have cost 2 of the 9,317 drops and a third of step 3's encodings, to
-0.80 20 drops (an ad-hoc count from that run's scored pairs). Of the 418,777 pairs retrieved there (4.2 a
-scene), 97% scored below 0.85; the 11,501 above had a word overlap from 0.606 up, and no pair below 0.55
-scored above 0.823 (below 0.5: 0.803). The 0.55 overlap gate keeps 45,427 of the pairs (11%), in which
-45% of the scenes take part instead of 86%, and keep-first over them drops the same 9,317 scenes against
-the same sources (recall and precision 1.0; 0.45-0.6 do too); step 3 then encodes 0.48 scenes a scene
-instead of 1.33 (0.30, 0.38, 0.48 at 25,000, 50,000, 100,000 scenes, against 0.81, 1.04, 1.33 without
-the gate and 0.46, 0.61, 0.79 at 0.5). ``bench/bench_dedup_graph.py`` gives these figures: it scores every
-retrieved pair once and applies each gate to that graph. The price: a kept scene's ``nearest_id`` is its
-best kept candidate among the pairs kept, so 18,585 of the 90,683 kept scenes have one, against 60,428
-without the gate. The margin is the text's: the stage logs a warning when a run's closest near-duplicate
-(the lowest word overlap of a scored pair above the threshold, :func:`~stages.dedup.steps.duplicate_overlap`)
-is within 0.05 of the gate, the sign that pairs below the gate may be near-duplicates too (0.606 against
-0.55 here); text that paraphrases more than the templates may need the gate lower.
+earlier scenes are closer, if its word overlap is below ``overlap``, or if its word overlap plus pooled
+cosine is below ``joint``. The word gates are set for the 0.85 threshold: lower them with the threshold
+(0 turns one off). On 100,000 template scenes (``bench/bench_dedup.py``'s, 10% planted near-copies) the
+11,501 retrieved pairs above F1 0.85 had pooled cosines from 0.755 up (0.1% of them below 0.785, 1% below
+0.840), so the 0.75 gate sits just under the lowest: raising it to 0.77 would have cost 2 of the 9,317
+drops and a third of step 3's encodings, to 0.80 20 drops (an ad-hoc count from that run's scored pairs).
+Of the 418,777 pairs retrieved there (4.2 a scene), 97% scored below 0.85; the 11,501 above had a word
+overlap from 0.606 up, and no pair below 0.55 scored above 0.823 (below 0.5: 0.803). The 0.55 overlap
+gate keeps 45,427 of the pairs (11%), in which 45% of the scenes take part instead of 86%. Three in four
+of those still score below 0.85, and they sit near both gates at once, where no near-duplicate does: the word overlap plus the pooled cosine of the pairs above 0.85 was 1.521 at the least (overlap 0.606,
+cosine 0.915 there; 1.367 for the pairs above 0.80), and the 1.47 joint gate keeps 14,893 pairs, in which
+20% of the scenes take part; no pair it cuts scored above 0.812. With both gates, keep-first drops the
+same 9,317 scenes against the same sources as over every retrieved pair (recall and precision 1.0), and
+step 3 encodes 0.20 scenes a scene: 0.188, 0.194, 0.202 at 25,000, 50,000, 100,000 scenes, against 0.297,
+0.377, 0.481 with the overlap gate alone and 0.81, 1.04, 1.33 with neither, so that step no longer grows
+with N on this text. ``bench/bench_dedup_graph.py`` gives these figures: it scores every retrieved pair
+once and applies each gate to that graph. The price: a kept scene's ``nearest_id`` is its best kept
+candidate among the pairs kept, so 1,917 of the 90,683 kept scenes have one, against 18,585 with the
+overlap gate alone and 60,428 with neither. The margins are the text's: the stage logs a warning when a
+run's closest near-duplicate (the lowest word overlap, and the lowest word overlap plus pooled cosine, of
+a scored pair above the threshold, :func:`~stages.dedup.steps.closest_duplicate`) is within 0.05 of its
+gate, the sign that pairs below the gate may be near-duplicates too (0.606 against 0.55, 1.521 against
+1.47 here); text that paraphrases more than the templates may need the gates lower.
 ``bench/bench_dedup.py`` measures recall and precision against the previous implementation
-(top-16 earlier kept scenes, no gate) and against all pairs. ``gate = -1, overlap = 0, candidates = 0``
-scores every earlier scene: the all-pairs rule itself, O(N^2) pairs.
+(top-16 earlier kept scenes, no gate) and against all pairs. ``gate = -1, overlap = 0, joint = 0,
+candidates = 0`` scores every earlier scene: the all-pairs rule itself, O(N^2) pairs.
 
 The scratch folder (``_work/`` in the stage's output folder, on storage every worker sees) keeps
 finished encode and retrieve tasks, so a killed run resumes them; it is removed once the decisions are
@@ -96,7 +103,7 @@ from pipeline.stage import WholeContext, WholeInputStage
 from pipeline.store import fingerprint
 from stages.dedup.encoder import Encoded, Encoder, bertscore_f1
 from stages.dedup.retrieval import kmeans, nearest_centroid, retrieve, spread_labels, word_overlap, wordpiece_keys
-from stages.dedup.steps import Decision, keep_first, overlap_warning, run_steps, steps_line
+from stages.dedup.steps import Decision, gate_warnings, keep_first, run_steps, steps_line
 from stages.dedup.tasks import BlockSource
 
 __all__ = ["DedupConfig", "DedupStage", "Decision", "Encoded", "Encoder", "bertscore_f1", "find_duplicates",
@@ -114,6 +121,7 @@ class DedupConfig:
     candidates: int = 16  # exact BERTScore on at most the k nearest earlier scenes; 0 = all that reach the gate
     gate: float = 0.75  # ... whose pooled cosine is at least this; -1 = no gate (with candidates 0: all pairs)
     overlap: float = 0.55  # ... and whose wordpiece multisets' Dice coefficient is at least this; 0 = no such gate
+    joint: float = 1.47  # ... and whose Dice coefficient plus pooled cosine is at least this; 0 = no such gate
     block: int = 1024  # scenes per encode / retrieve task
     cluster_scenes: int = 2048  # scenes per cluster of the exact scoring (k-means on the pooled embeddings)
     sample_scenes: int = 32768  # k-means runs on the first this many scenes
@@ -128,6 +136,7 @@ class DedupConfig:
         require(self.candidates >= 0, "candidates", f"must be >= 0, got {self.candidates}")
         require(-1.0 <= self.gate <= 1.0, "gate", f"must be in [-1, 1], got {self.gate}")
         require(0.0 <= self.overlap <= 1.0, "overlap", f"must be in [0, 1], got {self.overlap}")
+        require(0.0 <= self.joint <= 2.0, "joint", f"must be in [0, 2], got {self.joint}")
         require(self.block >= 1, "block", f"must be >= 1, got {self.block}")
         require(self.cluster_scenes >= 1, "cluster_scenes", f"must be >= 1, got {self.cluster_scenes}")
         require(self.sample_scenes >= 1, "sample_scenes", f"must be >= 1, got {self.sample_scenes}")
@@ -144,7 +153,7 @@ def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Enco
     for the tasks, whose workers build their own encoder from ``config`` (default: this process).
     ``work_dir``: where the scratch folder is made (default: the system temp dir). ``stats``, if given,
     receives ``retrieved_pairs``, ``exact_pairs``, ``encoded``, ``rescored`` (scenes encoded again to
-    score), ``clusters``, ``score_tasks``, ``duplicate_overlap`` (:func:`~stages.dedup.steps.duplicate_overlap`),
+    score), ``clusters``, ``score_tasks``, ``duplicate_overlap`` and ``duplicate_joint`` (:func:`~stages.dedup.steps.closest_duplicate`),
     ``kept`` and ``steps`` (each step's wall time and its tasks' busy seconds); ``graph``, if given, the scored pairs (:func:`~stages.dedup.steps.run_steps`)."""
     from pipeline.config import RunParams
     from pipeline.executors import SerialExecutor
@@ -168,13 +177,13 @@ def keep_first_texts(texts: Sequence[str], config: DedupConfig, *, encoder: Enco
 
 def find_duplicates(texts: Sequence[str], threshold: float = 0.85, *, candidates: int = DedupConfig.candidates,
                     gate: float = DedupConfig.gate, overlap: float = DedupConfig.overlap,
-                    block_size: int = DedupConfig.block, config: DedupConfig | None = None,
-                    **kwargs) -> dict[int, tuple[int, float]]:
+                    joint: float = DedupConfig.joint, block_size: int = DedupConfig.block,
+                    config: DedupConfig | None = None, **kwargs) -> dict[int, tuple[int, float]]:
     """Keep-first near-duplicates of ``texts``: {dropped index: (index of the kept text it duplicates,
     their BERTScore F1)}. ``config`` (default: ``DedupConfig`` with the given threshold, candidates, gate,
-    overlap and block); ``kwargs``: those of :func:`keep_first_texts`."""
+    overlap, joint and block); ``kwargs``: those of :func:`keep_first_texts`."""
     config = config or DedupConfig(threshold=threshold, candidates=candidates, gate=gate, overlap=overlap,
-                                   block=block_size)
+                                   joint=joint, block=block_size)
     decisions = keep_first_texts(texts, config, **kwargs)
     return {i: (d.nearest, d.score) for i, d in enumerate(decisions) if not d.kept}
 
@@ -253,8 +262,7 @@ class DedupStage(WholeInputStage):
         ctx.log(f"dedup: {n} scenes, {stats['exact_pairs']} exact pairs, {stats['rescored']} scenes encoded again "
                 f"for scoring")
         ctx.log(f"dedup: steps (wall/tasks' busy seconds): {steps_line(stats['steps'])}")
-        warning = overlap_warning(stats["duplicate_overlap"], self.config.overlap)
-        if warning:
+        for warning in gate_warnings(stats, self.config):
             ctx.log(warning)
         for i, d in decisions.items():
             nearest = None if d.nearest is None else ids[d.nearest]

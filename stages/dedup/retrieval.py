@@ -34,17 +34,18 @@ def _merge_top_k(vals: np.ndarray, pos: np.ndarray, sim: np.ndarray, start: int)
 
 
 def retrieve(q: np.ndarray, start: int, load_block, b: int, block: int, k: int, gate: float
-             ) -> tuple[np.ndarray, np.ndarray]:
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The candidates of the scenes ``start .. start + len(q)`` (pooled embeddings ``q``, block ``b``): for
     each, the k earlier positions with the highest cosine among those >= ``gate`` (k = 0: all of them),
     equal cosines the earlier position. ``load_block(p)`` gives block p's pooled embeddings (p <= b).
-    Returns (query positions, candidate positions), sorted by query then candidate. O(len(q) start D)."""
+    Returns (query positions, candidate positions, their cosines float32), sorted by query then candidate.
+    O(len(q) start D)."""
     n = len(q)
     tile = max(1, TILE_ELEMENTS // max(1, n))
     if k:
         vals = np.full((n, k), -np.inf, np.float32)
         pos = np.full((n, k), -1, np.int64)
-    found_r, found_c = [], []
+    found_r, found_c, found_v = [], [], []
     for p in range(b + 1):
         kept = q if p == b else load_block(p)
         for t0 in range(0, len(kept), tile):
@@ -60,14 +61,16 @@ def retrieve(q: np.ndarray, start: int, load_block, b: int, block: int, k: int, 
                 r, c = np.nonzero(sim > -np.inf)
                 found_r.append(r)
                 found_c.append(c + first)
+                found_v.append(sim[r, c])
     if k:
         r, j = np.nonzero(pos >= 0)
-        rows, cols = r, pos[r, j]
+        rows, cols, cos = r, pos[r, j], vals[r, j]
     else:
         rows = np.concatenate(found_r) if found_r else np.zeros(0, np.int64)
         cols = np.concatenate(found_c) if found_c else np.zeros(0, np.int64)
+        cos = np.concatenate(found_v) if found_v else np.zeros(0, np.float32)
     order = np.lexsort((cols, rows))
-    return (rows[order] + start).astype(np.int64), cols[order].astype(np.int64)
+    return (rows[order] + start).astype(np.int64), cols[order].astype(np.int64), cos[order].astype(np.float32)
 
 
 def wordpiece_keys(ids: np.ndarray, offsets: np.ndarray, special: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:

@@ -49,28 +49,36 @@ def keep_first(positions: Sequence[int], q: np.ndarray, c: np.ndarray, f1: np.nd
     return out
 
 
-def duplicate_overlap(ov: np.ndarray, f1: np.ndarray, threshold: float) -> float | None:
-    """The lowest word overlap among the scored pairs above ``threshold``: how close the closest
-    near-duplicate came to the overlap gate (None: no such pair, or no overlap computed). A run whose
-    value sits just above ``dedup.overlap`` may have lost pairs just below it (:data:`OVERLAP_MARGIN`)."""
-    above = ov[(f1 > threshold) & ~np.isnan(ov)]
+def closest_duplicate(gated: np.ndarray, f1: np.ndarray, threshold: float) -> float | None:
+    """The lowest value of a gated quantity (``gated``, one per scored pair: the word overlap, or the word
+    overlap plus the pooled cosine) among the scored pairs above ``threshold``: how close the closest
+    near-duplicate came to that gate (None: no such pair, or nothing computed, NaN). A run whose value sits
+    just above the gate may have lost pairs just below it (:data:`GATE_MARGIN`)."""
+    above = gated[(f1 > threshold) & ~np.isnan(gated)]
     return float(above.min()) if len(above) else None
 
 
-# the stage warns when a near-duplicate's word overlap is within this of the gate: on the benchmark's
-# 100,000 template scenes the lowest was 0.606, 0.056 above the 0.55 default, and no pair below 0.55
-# scored above 0.823
-OVERLAP_MARGIN = 0.05
+# the stage warns when a near-duplicate's word overlap, or its word overlap plus pooled cosine, is within
+# this of its gate: on the benchmark's 100,000 template scenes the lowest were 0.606 and 1.521, 0.056 above
+# the 0.55 overlap gate and 0.051 above the 1.47 joint gate, and no pair cut by those gates scored above 0.812
+GATE_MARGIN = 0.05
 
 
-def overlap_warning(closest: float | None, overlap: float) -> str | None:
-    """The stage's warning when the closest near-duplicate's word overlap (:func:`duplicate_overlap`) is
-    within :data:`OVERLAP_MARGIN` of the gate ``overlap``; None otherwise."""
-    if closest is None or overlap <= 0 or closest >= overlap + OVERLAP_MARGIN:
+def gate_warning(closest: float | None, gate: float, param: str, what: str) -> str | None:
+    """The stage's warning when the closest near-duplicate's ``what`` (:func:`closest_duplicate`) is within
+    :data:`GATE_MARGIN` of its gate ``param`` = ``gate``; None otherwise (or when the gate is off, 0)."""
+    if closest is None or gate <= 0 or closest >= gate + GATE_MARGIN:
         return None
-    return (f"dedup: warning: a near-duplicate pair shares only {closest:.3f} of its wordpieces, within "
-            f"{OVERLAP_MARGIN} of dedup.overlap ({overlap}): pairs just below the gate may be near-duplicates "
-            f"too; lower dedup.overlap for this text (0 turns the gate off)")
+    return (f"dedup: warning: a near-duplicate pair's {what} is only {closest:.3f}, within {GATE_MARGIN} of "
+            f"{param} ({gate}): pairs just below the gate may be near-duplicates too; lower {param} for this "
+            f"text (0 turns the gate off)")
+
+
+def gate_warnings(stats: dict, config: DedupConfig) -> list[str]:
+    """The warnings of both word gates from a run's ``stats`` (``duplicate_overlap``, ``duplicate_joint``)."""
+    found = [gate_warning(stats["duplicate_overlap"], config.overlap, "dedup.overlap", "word overlap"),
+             gate_warning(stats["duplicate_joint"], config.joint, "dedup.joint", "word overlap + pooled cosine")]
+    return [w for w in found if w]
 
 
 def cluster_count(seen: int, sample: int, config: DedupConfig) -> int:
@@ -90,7 +98,7 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     """Steps 1-4 over blocks of ``config.block`` positions (``sources[b]``: block b's texts), deciding the
     positions ``decide`` (increasing; the others up to the last of them are decided already in ``kept``).
     ``graph``, if given, receives the scored pairs sorted by (q, c) (``q``, ``c`` positions, ``f1``, ``ov``:
-    their word overlap, computed whatever ``config.overlap``), each scene's ``cluster`` and ``pooled``
+    their word overlap, computed whatever the word gates, ``cos``: their pooled cosine), each scene's ``cluster`` and ``pooled``
     embeddings (n, D): what ``bench/bench_dedup_graph.py`` analyses."""
     if not len(decide):
         return {}
@@ -110,14 +118,15 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     clock.lap("cluster")
     blocks = sorted({p // block for p in decide})
     measure = graph is not None
-    fp = fingerprint([base_fp, "retrieve-ov", config.candidates, config.gate, config.overlap, measure,
+    fp = fingerprint([base_fp, "retrieve-ov", config.candidates, config.gate, config.overlap, measure, config.joint,
                       hashlib.sha256(centroids.tobytes()).hexdigest()])
     found = list(run_map([RetrieveTask(b, fingerprint([fp, enc_fp[: b + 1]]), str(work), block, config.candidates,
-                                       config.gate, centroids, config.overlap, measure) for b in blocks]))
+                                       config.gate, centroids, config.overlap, measure, config.joint) for b in blocks]))
     clock.lap("retrieve", found)
     q = np.concatenate([r["q"] for r in found]) if found else np.zeros(0, np.int64)
     c = np.concatenate([r["c"] for r in found]) if found else np.zeros(0, np.int64)
     ov = np.concatenate([r["ov"] for r in found]) if found else np.zeros(0, np.float32)
+    cos = np.concatenate([r["cos"] for r in found]) if found else np.zeros(0, np.float32)
     cluster = np.full(n, -1, np.int64)
     for r in found:
         cluster[r["b"] * block: r["b"] * block + len(r["cluster"])] = r["cluster"]
@@ -125,7 +134,7 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     # pair's candidate from another group is encoded there too
     group = score_groups(q, c, cluster)
     order = np.lexsort((c, q, group))
-    q, c, ov, group = q[order], c[order], ov[order], group[order]
+    q, c, ov, cos, group = q[order], c[order], ov[order], cos[order], group[order]
     bounds = np.flatnonzero(np.diff(np.concatenate([[-1], group, [-2]]))) if len(q) else np.zeros(1, np.int64)
     tasks = [ScoreTask(int(group[a]), str(work), block, q[a:z], c[a:z], idf) for a, z in zip(bounds[:-1], bounds[1:])]
     clock.lap("group")
@@ -133,13 +142,14 @@ def run_steps(sources: list[BlockSource], n: int, config: DedupConfig, work: Pat
     clock.lap("score", scored)
     f1 = np.concatenate([r["f1"] for r in scored]) if scored else np.zeros(0)
     order = np.lexsort((c, q))
-    q, c, ov, f1 = q[order], c[order], ov[order], f1[order]
+    q, c, ov, cos, f1 = q[order], c[order], ov[order], cos[order], f1[order]
     if stats is not None:
-        stats.update(duplicate_overlap=duplicate_overlap(ov, f1, config.threshold),
+        stats.update(duplicate_overlap=closest_duplicate(ov, f1, config.threshold),
+                     duplicate_joint=closest_duplicate(ov + cos.astype(np.float64), f1, config.threshold),
                      retrieved_pairs=sum(r["retrieved"] for r in found), exact_pairs=int(len(q)), encoded=encoded, rescored=sum(r["encoded"] for r in scored),
                      clusters=int(len(centroids)), score_tasks=len(tasks))
     if graph is not None:
-        graph.update(q=q, c=c, f1=f1, ov=ov, cluster=cluster,
+        graph.update(q=q, c=c, f1=f1, ov=ov, cos=cos, cluster=cluster,
                      pooled=np.concatenate([np.load(work / f"block-{b:05d}.npy") for b in range(last + 1)])[:n])
     out = keep_first(list(decide), q, c, f1, config.threshold, kept)
     clock.lap("decide")

@@ -4,10 +4,11 @@ record, so a resumed run reuses finished blocks."""
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -81,6 +82,20 @@ class _BlockTexts:
         return bytes(data[off[i]:off[i + 1]]).decode("utf-8")
 
 
+def timed(run: Callable[..., dict]) -> Callable[..., dict]:
+    """A task's ``run``, its result carrying ``busy``: the seconds it took, resumed or not (the stage's
+    step timings, :class:`~stages.dedup.steps._Clock`)."""
+
+    @functools.wraps(run)
+    def wrapper(self, state: WorkerState) -> dict:
+        t0 = time.perf_counter()
+        out = run(self, state)
+        out["busy"] = time.perf_counter() - t0
+        return out
+
+    return wrapper
+
+
 @dataclass(frozen=True)
 class EncodeTask:
     """Step 1 for block ``b``: its pooled embeddings (n, D) float32, wordpiece keys
@@ -92,12 +107,12 @@ class EncodeTask:
     work: str
     source: BlockSource
 
+    @timed
     def run(self, state: WorkerState) -> dict:
-        t0 = time.perf_counter()
         work = Path(self.work)
         done = work / f"block-{self.b:05d}.json"
         if _record(done).get("fingerprint") == self.fingerprint and (work / f"block-{self.b:05d}.npy").exists():
-            return {"b": self.b, "encoded": 0, "busy": time.perf_counter() - t0}
+            return {"b": self.b, "encoded": 0}
         texts = self.source.read(state.data_dir, state.stage.upstream)
         state.stage.ensure_setup()
         encoder = state.stage.encoder
@@ -108,16 +123,17 @@ class EncodeTask:
         _save_npy(work / f"keys-{self.b:05d}.offsets.npy", offsets)
         _save_texts(work, self.b, texts)
         _commit(done, {"fingerprint": self.fingerprint, "n": len(texts)})  # the commit point, written last
-        return {"b": self.b, "encoded": len(texts), "busy": time.perf_counter() - t0}
+        return {"b": self.b, "encoded": len(texts)}
 
 
 @dataclass(frozen=True)
 class RetrieveTask:
     """Step 2 for block ``b``: the candidate pairs of its scenes among the blocks up to it (the pooled-cosine
-    top ``candidates`` at ``gate``, then those whose word overlap reaches ``overlap``), and the cluster of
-    each of its scenes (the nearest of ``centroids``); kept in ``work`` so a resumed run reuses them.
-    ``retrieved``: the pairs before the overlap gate; ``ov``: each kept pair's word overlap (float32; NaN
-    when ``overlap`` is 0 and ``measure`` is not set: none is computed)."""
+    top ``candidates`` at ``gate``, then those whose word overlap reaches ``overlap`` and whose word overlap
+    plus pooled cosine reaches ``joint``), and the cluster of each of its scenes (the nearest of
+    ``centroids``); kept in ``work`` so a resumed run reuses them. ``retrieved``: the pairs before the word
+    gates; ``ov``: each kept pair's word overlap (float32; NaN when neither word gate is on and ``measure``
+    is not set: none is computed); ``cos``: its pooled cosine (float32)."""
 
     b: int
     fingerprint: str
@@ -127,32 +143,34 @@ class RetrieveTask:
     gate: float
     centroids: np.ndarray
     overlap: float = 0.0
-    measure: bool = False  # compute every pair's word overlap even when ``overlap`` is 0
+    measure: bool = False  # compute every pair's word overlap even when no word gate is on
+    joint: float = 0.0
 
+    @timed
     def run(self, state: WorkerState) -> dict:
-        t0 = time.perf_counter()
         work = Path(self.work)
         done = work / f"pairs-{self.b:05d}.json"
         if _record(done).get("fingerprint") == self.fingerprint:
             with np.load(work / f"pairs-{self.b:05d}.npz") as z:
-                return {"b": self.b, "q": z["q"], "c": z["c"], "ov": z["ov"], "cluster": z["cluster"],
-                        "retrieved": int(z["retrieved"]), "busy": time.perf_counter() - t0}
+                return {"b": self.b, **{k: z[k] for k in ("q", "c", "ov", "cos", "cluster")},
+                        "retrieved": int(z["retrieved"])}
         q = np.load(work / f"block-{self.b:05d}.npy")
-        rows, cols = retrieve(q, self.b * self.block, lambda p: np.load(work / f"block-{p:05d}.npy"), self.b,
-                              self.block, self.candidates, self.gate)
+        rows, cols, cos = retrieve(q, self.b * self.block, lambda p: np.load(work / f"block-{p:05d}.npy"), self.b,
+                                   self.block, self.candidates, self.gate)
         retrieved = len(rows)
-        ov = np.full(len(rows), np.nan, np.float32)  # NaN: not computed (no overlap gate)
-        if (self.overlap > 0 or self.measure) and retrieved:
+        ov = np.full(len(rows), np.nan, np.float32)  # NaN: not computed (no word gate)
+        if (self.overlap > 0 or self.joint > 0 or self.measure) and retrieved:
             ov = overlaps(rows, cols, self.block, _BlockKeys(work))
             keep = ov >= self.overlap
-            rows, cols, ov = rows[keep], cols[keep], ov[keep].astype(np.float32)
+            if self.joint > 0:
+                keep &= ov + cos >= self.joint
+            rows, cols, cos, ov = rows[keep], cols[keep], cos[keep], ov[keep].astype(np.float32)
         cluster = nearest_centroid(q, self.centroids)
         tmp = work / f".pairs-{self.b:05d}.tmp-{os.getpid()}.npz"
-        np.savez(tmp, q=rows, c=cols, ov=ov, cluster=cluster, retrieved=np.int64(retrieved))
+        np.savez(tmp, q=rows, c=cols, ov=ov, cos=cos, cluster=cluster, retrieved=np.int64(retrieved))
         os.replace(tmp, work / f"pairs-{self.b:05d}.npz")
         _commit(done, {"fingerprint": self.fingerprint})
-        return {"b": self.b, "q": rows, "c": cols, "ov": ov, "cluster": cluster, "retrieved": retrieved,
-                "busy": time.perf_counter() - t0}
+        return {"b": self.b, "q": rows, "c": cols, "ov": ov, "cos": cos, "cluster": cluster, "retrieved": retrieved}
 
 
 class _BlockKeys:
@@ -187,15 +205,15 @@ class ScoreTask:
     c: np.ndarray
     idf: tuple[dict[int, float], float] | None = None
 
+    @timed
     def run(self, state: WorkerState) -> dict:
-        t0 = time.perf_counter()
         work = Path(self.work)
         stage = state.stage
         stage.ensure_setup()
         if self.idf is not None:
             stage.encoder.set_idf(self.idf)
         f1, encoded = score_pairs(stage.encoder, self.q, self.c, self.block, _BlockTexts(work))
-        return {"group": self.group, "f1": f1, "encoded": encoded, "busy": time.perf_counter() - t0}
+        return {"group": self.group, "f1": f1, "encoded": encoded}
 
 
 def score_pairs(encoder: Encoder, rows: np.ndarray, cols: np.ndarray, block: int, text

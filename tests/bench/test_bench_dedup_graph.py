@@ -18,17 +18,23 @@ def test_a_gate_that_cuts_a_duplicate_pair_loses_its_drop():
     # 0.52) nor 2 (0.6). Keep-first over all pairs drops 1 and 2 against 0, and 3 is kept with 0 its nearest
     # (2 is gone). A 0.55 gate keeps (1, 0) only: 2 is kept, recall 1/2, precision 1, and no kept scene has
     # a nearest; the highest F1 it cut is 0.9, the lowest overlap of a pair above the threshold that it
-    # kept 0.7. One cluster (4 scenes), so step 3 encodes the scenes in a pair: all 4, then 2.
+    # kept 0.7. One cluster (4 scenes), so step 3 encodes the scenes in a pair: all 4, then 2. The pooled
+    # embeddings are orthogonal (cosine 0), so a pair's joint value is its overlap: a joint gate of 0.75
+    # on top of the 0.55 one cuts (1, 0) too, and nothing is scored or dropped.
     graph = {"q": np.array([1, 2, 3, 3]), "c": np.array([0, 0, 0, 2]), "f1": np.array([0.9, 0.9, 0.5, 0.6]),
              "ov": np.array([0.7, 0.5, 0.52, 0.4], np.float32),
              "pooled": np.eye(4, 8, dtype=np.float32)}
     assert bg.drops(4, graph["q"], graph["c"], graph["f1"], 0.85) == ({1: 0, 2: 0}, 1)
-    lines = bg.analyse(graph, [4], [0.55], DedupConfig())
-    assert lines[0].split() == ["scenes", "overlap", "pairs/scene", "in", "pair", "E", "dropped", "recall",
-                                "precision", "max", "F1", "cut", "min", "dup", "ov", "nearest"]
-    ungated, gated = (line.split() for line in lines[1:])
-    assert ungated == ["4", "0.00", "1.00", "1.000", "1.000", "2", "1.00000", "1.00000", "nan", "0.500", "1"]
-    assert gated == ["4", "0.55", "0.25", "0.500", "0.500", "1", "0.50000", "1.00000", "0.900", "0.700", "0"]
+    lines = bg.analyse(graph, [4], [0.55], DedupConfig(), [0.75])
+    assert lines[0].split() == ["scenes", "overlap", "joint", "pairs/scene", "in", "pair", "E", "dropped", "recall",
+                                "precision", "max", "F1", "cut", "min", "dup", "ov", "min", "dup", "joint", "nearest"]
+    ungated, gated, joint = (line.split() for line in lines[1:])
+    assert ungated == ["4", "0.00", "0.00", "1.00", "1.000", "1.000", "2", "1.00000", "1.00000", "nan", "0.500",
+                       "0.500", "1"]
+    assert gated == ["4", "0.55", "0.00", "0.25", "0.500", "0.500", "1", "0.50000", "1.00000", "0.900", "0.700",
+                     "0.700", "0"]
+    assert joint == ["4", "0.55", "0.75", "0.00", "0.000", "0.000", "0", "0.00000", "1.00000", "0.900", "nan",
+                     "nan", "0"]
 
 
 def test_step3_encodings_count_a_scene_once_a_group():

@@ -45,10 +45,11 @@ class Bow:
         return bow(list(texts))
 
 
-def decide(texts, threshold=0.85, candidates=64, block=4096, gate=-1.0, overlap=0.0):
+def decide(texts, threshold=0.85, candidates=64, block=4096, gate=-1.0, overlap=0.0, joint=0.0):
     """Decisions for ``texts`` in blocks of ``block`` scenes (no gates by default); and the exact pairs."""
     stats = {}
-    config = DedupConfig(threshold=threshold, candidates=candidates, block=block, gate=gate, overlap=overlap)
+    config = DedupConfig(threshold=threshold, candidates=candidates, block=block, gate=gate, overlap=overlap,
+                         joint=joint)
     return keep_first_texts(texts, config, encoder=Bow(), stats=stats), stats["exact_pairs"]
 
 
@@ -127,8 +128,9 @@ def test_retrieval_is_the_exact_top_k_among_earlier_scenes_above_the_gate(monkey
     for k, gate in ((7, -1.0), (7, 0.25), (0, 0.5)):
         got: dict[int, list[int]] = {}
         for b, q in enumerate(blocks):
-            rows, cols = dd.retrieve(q, 16 * b, lambda p: blocks[p], b, 16, k, gate)
+            rows, cols, cos = dd.retrieve(q, 16 * b, lambda p: blocks[p], b, 16, k, gate)
             assert np.all(cols < rows)  # earlier scenes only
+            assert cos.dtype == np.float32 and np.array_equal(cos, sims[rows, cols])  # multiples of 1/4: exact
             for r, c in zip(rows.tolist(), cols.tolist()):
                 got.setdefault(r, []).append(c)
         for i in range(60):
@@ -183,8 +185,8 @@ def test_clusters_and_groups_do_not_change_decisions():
     texts = [[A, B, C, D][i % 4] if i % 2 else other[i % 3] for i in range(24)]
     ref, _ = decide(texts, block=4, gate=0.5)  # the gate keeps the families apart (cosine 0 across)
     for cluster in (1, 8, 24):
-        config = DedupConfig(threshold=0.85, candidates=64, block=4, gate=0.5, cluster_scenes=cluster,
-                             sample_scenes=len(texts))
+        config = DedupConfig(threshold=0.85, candidates=64, block=4, gate=0.5, overlap=0.0, joint=0.0,
+                             cluster_scenes=cluster, sample_scenes=len(texts))
         stats = {}
         assert keep_first_texts(texts, config, encoder=Bow(), stats=stats) == ref
         assert stats["clusters"] == {1: 3, 8: 3, 24: 1}[cluster]
@@ -216,7 +218,7 @@ def test_the_overlap_gate_scores_fewer_pairs_and_drops_the_same_scenes():
     # at 7/8 are, and D overlaps nothing.
     texts = [A, B, C, D]
     stats = {}
-    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.8)
+    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.8, joint=0.0)
     gated = keep_first_texts(texts, config, encoder=Bow(), stats=stats)
     assert stats["retrieved_pairs"] == 6 and stats["exact_pairs"] == 2
     assert stats["duplicate_overlap"] == pytest.approx(0.875)  # both scored pairs, F1 0.875 > 0.85, share 7/8
@@ -228,28 +230,51 @@ def test_the_overlap_gate_scores_fewer_pairs_and_drops_the_same_scenes():
     assert gated[2].nearest is None and (ref[2].nearest, ref[2].score) == (0, pytest.approx(0.75))
 
 
-def test_the_closest_duplicates_overlap_and_the_warning_by_hand():
-    from stages.dedup.steps import OVERLAP_MARGIN, duplicate_overlap, overlap_warning
+def test_the_joint_gate_cuts_pairs_by_overlap_plus_cosine_and_drops_the_same_scenes():
+    # bag of words, eight distinct words a scene: a pair's word overlap and its pooled cosine are both
+    # the share of words in common, so (B, A) and (C, B) sum to 7/8 + 7/8 = 1.75, (C, A) to 6/8 + 6/8 = 1.5
+    # and D's pairs to 0. A joint gate of 1.6 keeps the first two: what either way drops B against A.
+    texts = [A, B, C, D]
+    stats = {}
+    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.0, joint=1.6)
+    gated = keep_first_texts(texts, config, encoder=Bow(), stats=stats)
+    assert stats["retrieved_pairs"] == 6 and stats["exact_pairs"] == 2
+    assert stats["duplicate_joint"] == pytest.approx(1.75) and stats["duplicate_overlap"] == pytest.approx(0.875)
+    ref, _ = decide(texts)
+    assert [d.kept for d in gated] == [d.kept for d in ref] == [True, False, True, True]
+    assert (gated[1].nearest, gated[1].score) == (0, pytest.approx(0.875))
+    assert gated[2].nearest is None  # its pair with A (1.5) is cut, and B is dropped
+    _, pairs = decide(texts, joint=1.49)  # now (C, A) passes too
+    assert pairs == 3
+
+
+def test_the_closest_duplicates_gated_values_and_the_warnings_by_hand():
+    from stages.dedup.steps import GATE_MARGIN, closest_duplicate, gate_warning, gate_warnings
 
     # pairs above 0.85 overlap 0.9 and 0.6; 0.62 scores 0.85 (not above), the NaN one was not gated
     ov = np.array([0.9, 0.6, 0.62, np.nan], np.float32)
-    assert duplicate_overlap(ov, np.array([0.9, 0.86, 0.85, 0.99]), 0.85) == pytest.approx(0.6)
-    assert duplicate_overlap(ov, np.array([0.5, 0.5, 0.85, 0.99]), 0.85) is None
-    assert OVERLAP_MARGIN == 0.05
-    assert "0.600" in overlap_warning(0.6, 0.56) and "dedup.overlap (0.56)" in overlap_warning(0.6, 0.56)
-    assert overlap_warning(0.61, 0.55) is None and overlap_warning(None, 0.55) is None
-    assert overlap_warning(0.6, 0.0) is None  # no gate: nothing to warn about
+    assert closest_duplicate(ov, np.array([0.9, 0.86, 0.85, 0.99]), 0.85) == pytest.approx(0.6)
+    assert closest_duplicate(ov, np.array([0.5, 0.5, 0.85, 0.99]), 0.85) is None
+    assert GATE_MARGIN == 0.05
+    w = gate_warning(0.6, 0.56, "dedup.overlap", "word overlap")
+    assert "word overlap is only 0.600" in w and "dedup.overlap (0.56)" in w
+    assert gate_warning(0.61, 0.55, "dedup.overlap", "x") is None and gate_warning(None, 0.55, "dedup.overlap", "x") is None
+    assert gate_warning(0.6, 0.0, "dedup.overlap", "x") is None  # no gate: nothing to warn about
+    # both gates from a run's stats: 1.50 is within 0.05 of a 1.47 joint gate, 0.70 clear of 0.55
+    found = gate_warnings({"duplicate_overlap": 0.70, "duplicate_joint": 1.50}, DedupConfig())
+    assert len(found) == 1 and "dedup.joint (1.47)" in found[0] and "1.500" in found[0]
+    assert gate_warnings({"duplicate_overlap": 0.58, "duplicate_joint": 1.53}, DedupConfig(joint=0.0))[0].count("dedup.overlap") == 2
 
 
 def test_the_graph_carries_every_scored_pair_with_its_overlap_measured_even_without_the_gate():
     # bag of words of distinct words: the word overlap (Dice) of two scenes equals their F1 (see above)
     texts = [A, B, C, D]
     graph = {}
-    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.0)
+    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.0, joint=0.0)
     keep_first_texts(texts, config, encoder=Bow(), graph=graph)
     assert graph["q"].tolist() == [1, 2, 2, 3, 3, 3] and graph["c"].tolist() == [0, 0, 1, 0, 1, 2]
     assert graph["f1"] == pytest.approx([0.875, 0.75, 0.875, 0, 0, 0])
-    assert graph["ov"] == pytest.approx(graph["f1"])
+    assert graph["ov"] == pytest.approx(graph["f1"]) and graph["cos"] == pytest.approx(graph["f1"], abs=1e-6)
     assert graph["pooled"].shape == (4, len(WORDS)) and graph["cluster"].shape == (4,)
 
 
@@ -274,6 +299,8 @@ def test_config_ranges():
         DedupConfig(gate=1.5)
     with pytest.raises(ValueError, match="overlap"):
         DedupConfig(overlap=1.5)
+    with pytest.raises(ValueError, match="joint"):
+        DedupConfig(joint=2.5)
     with pytest.raises(ValueError, match="block"):
         DedupConfig(block=0)
     with pytest.raises(ValueError, match="device"):
@@ -354,8 +381,9 @@ def test_find_duplicates_agrees_with_all_pairs_bert_score(encoder):
             kept.append(i)
     assert 5 <= len(ref) <= 15  # the test means something: drops, and edited copies that stay
     # every earlier scene; the default retrieval
-    for candidates, gate, overlap in ((0, -1.0, 0.0), (4, DedupConfig.gate, DedupConfig.overlap)):
-        got = find_duplicates(texts, candidates=candidates, gate=gate, overlap=overlap, encoder=encoder, block_size=16)
+    for candidates, gate, overlap, joint in ((0, -1.0, 0.0, 0.0), (4, DedupConfig.gate, DedupConfig.overlap, DedupConfig.joint)):
+        got = find_duplicates(texts, candidates=candidates, gate=gate, overlap=overlap, joint=joint, encoder=encoder,
+                              block_size=16)
         assert {i: j for i, (j, _) in got.items()} == {i: j for i, (j, _) in ref.items()}
         np.testing.assert_allclose([got[i][1] for i in ref], [ref[i][1] for i in ref], atol=1e-5)
 
@@ -404,9 +432,9 @@ def test_stage_matches_find_duplicates_and_resumes_to_the_same_bytes(tmp_path, e
 
     run = RunParams(seed=4, chunk_size=4)
     run_stage(ScenesStage(ScenesConfig(num_scenes=24), run), tmp_path, progress=False)
-    # template scenes rarely reach 0.85: lower it, with no gates (the overlap gate's 0.55 is set for the
-    # 0.85 threshold); blocks of 5 scenes across chunks of 4
-    config = DedupConfig(threshold=0.5, candidates=3, gate=-1.0, overlap=0.0, block=5)
+    # template scenes rarely reach 0.85: lower it, with no gates (the word gates are set for the 0.85
+    # threshold); blocks of 5 scenes across chunks of 4
+    config = DedupConfig(threshold=0.5, candidates=3, gate=-1.0, overlap=0.0, joint=0.0, block=5)
     s = run_stage(DedupStage(config, run), tmp_path, progress=False)
     assert not (tmp_path / "dedup" / "_work").exists()  # the scratch is gone once the decisions are made
     store = ChunkStore(tmp_path / "dedup")
