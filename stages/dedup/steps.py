@@ -60,7 +60,8 @@ def closest_duplicate(gated: np.ndarray, f1: np.ndarray, threshold: float) -> fl
 
 # the stage warns when a near-duplicate's word overlap, or its word overlap plus pooled cosine, is within
 # this of its gate: on the benchmark's 100,000 template scenes the lowest were 0.606 and 1.521, 0.056 above
-# the 0.55 overlap gate and 0.051 above the 1.47 joint gate, and no pair cut by those gates scored above 0.812
+# the 0.55 overlap gate and 0.051 above the 1.47 joint gate; no pair the overlap gate cut scored above 0.823,
+# and none the joint gate cut above 0.812
 GATE_MARGIN = 0.05
 
 
