@@ -212,16 +212,19 @@ def test_word_overlap_by_hand():
     assert dd.word_overlap(s[0], s[0]) == 1.0 and dd.word_overlap(s[0], s[2]) == 0.0
 
 
-def test_the_overlap_gate_scores_fewer_pairs_and_drops_the_same_scenes():
-    # bag of words: F1 is the Dice coefficient of the word sets, so a gate at most the threshold keeps
-    # every pair that could drop a scene. (C, A) overlap 6/8 = 0.75 is not scored at 0.8; (B, A) and (C, B)
-    # at 7/8 are, and D overlaps nothing.
+@pytest.mark.parametrize("overlap, joint", [(0.8, 0.0), (0.0, 1.6)])
+def test_a_word_gate_scores_fewer_pairs_and_drops_the_same_scenes(overlap, joint):
+    # bag of words, eight distinct words a scene: F1, the word overlap (Dice) and the pooled cosine of a
+    # pair are all the share of words in common. (B, A) and (C, B) share 7/8 (joint 7/8 + 7/8 = 1.75),
+    # (C, A) 6/8 (joint 1.5), D nothing: an overlap gate of 0.8, or a joint gate of 1.6, scores only the
+    # first two, every pair that could drop a scene.
     texts = [A, B, C, D]
     stats = {}
-    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.8, joint=0.0)
+    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=overlap, joint=joint)
     gated = keep_first_texts(texts, config, encoder=Bow(), stats=stats)
     assert stats["retrieved_pairs"] == 6 and stats["exact_pairs"] == 2
-    assert stats["duplicate_overlap"] == pytest.approx(0.875)  # both scored pairs, F1 0.875 > 0.85, share 7/8
+    # the closest near-duplicates: both scored pairs, F1 0.875 > 0.85
+    assert stats["duplicate_overlap"] == pytest.approx(0.875) and stats["duplicate_joint"] == pytest.approx(1.75)
     ref, pairs = decide(texts)
     assert pairs == 6
     assert [d.kept for d in gated] == [d.kept for d in ref] == [True, False, True, True]
@@ -230,21 +233,8 @@ def test_the_overlap_gate_scores_fewer_pairs_and_drops_the_same_scenes():
     assert gated[2].nearest is None and (ref[2].nearest, ref[2].score) == (0, pytest.approx(0.75))
 
 
-def test_the_joint_gate_cuts_pairs_by_overlap_plus_cosine_and_drops_the_same_scenes():
-    # bag of words, eight distinct words a scene: a pair's word overlap and its pooled cosine are both
-    # the share of words in common, so (B, A) and (C, B) sum to 7/8 + 7/8 = 1.75, (C, A) to 6/8 + 6/8 = 1.5
-    # and D's pairs to 0. A joint gate of 1.6 keeps the first two: what either way drops B against A.
-    texts = [A, B, C, D]
-    stats = {}
-    config = DedupConfig(threshold=0.85, candidates=64, gate=-1.0, overlap=0.0, joint=1.6)
-    gated = keep_first_texts(texts, config, encoder=Bow(), stats=stats)
-    assert stats["retrieved_pairs"] == 6 and stats["exact_pairs"] == 2
-    assert stats["duplicate_joint"] == pytest.approx(1.75) and stats["duplicate_overlap"] == pytest.approx(0.875)
-    ref, _ = decide(texts)
-    assert [d.kept for d in gated] == [d.kept for d in ref] == [True, False, True, True]
-    assert (gated[1].nearest, gated[1].score) == (0, pytest.approx(0.875))
-    assert gated[2].nearest is None  # its pair with A (1.5) is cut, and B is dropped
-    _, pairs = decide(texts, joint=1.49)  # now (C, A) passes too
+def test_a_lower_joint_gate_lets_the_next_pair_through():
+    _, pairs = decide([A, B, C, D], joint=1.49)  # (C, A) at 1.5 passes now; D's pairs (0) do not
     assert pairs == 3
 
 
