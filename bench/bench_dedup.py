@@ -283,6 +283,7 @@ def main(argv=None) -> int:
                     help="the same with this dedup.joint (0: off)")
     ap.add_argument("--candidates", type=int, default=DedupConfig.candidates)
     ap.add_argument("--block", type=int, default=DedupConfig.block)
+    ap.add_argument("--batch-size", type=int, default=DedupConfig.batch_size, help="dedup.batch_size")
     ap.add_argument("--cluster", type=int, default=DedupConfig.cluster_scenes, help="dedup.cluster_scenes")
     ap.add_argument("--dup", type=float, default=0.1, help="share of planted near-copies")
     ap.add_argument("--tiles", action="store_true", help="also time the retrieval's tile products")
@@ -293,7 +294,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     config = DedupConfig(threshold=args.threshold, gate=args.gate, overlap=args.overlap, joint=args.joint,
-                         candidates=args.candidates, block=args.block, cluster_scenes=args.cluster, device="cpu")
+                         candidates=args.candidates, block=args.block, batch_size=args.batch_size,
+                         cluster_scenes=args.cluster, device="cpu")
     if args.one is not None:
         one_run(args.n, args.seed, args.dup, args.one, config, args.out)
         return 0
@@ -306,11 +308,11 @@ def main(argv=None) -> int:
     ok = True
     lines = [f"dedup benchmark: threshold {args.threshold}, gate {args.gate}, overlap {args.overlap}, joint {args.joint}, "
              f"candidates {args.candidates}, "
-             f"block {args.block}, cluster_scenes {args.cluster}, OMP_NUM_THREADS="
+             f"block {args.block}, batch_size {args.batch_size}, cluster_scenes {args.cluster}, OMP_NUM_THREADS="
              f"{os.environ.get('OMP_NUM_THREADS', 'unset')}, {os.cpu_count()} CPUs"]
     if args.n:
         common = ["--n", str(args.n), "--seed", str(args.seed), "--dup", str(args.dup), "--gate", str(args.gate),
-                  "--overlap", str(args.overlap), "--joint", str(args.joint), "--candidates", str(args.candidates), "--block", str(args.block), "--cluster", str(args.cluster),
+                  "--overlap", str(args.overlap), "--joint", str(args.joint), "--candidates", str(args.candidates), "--block", str(args.block), "--batch-size", str(args.batch_size), "--cluster", str(args.cluster),
                   "--threshold", str(args.threshold)]
         runs = {int(w): _sub(common + ["--one", w]) for w in args.workers.split(",")}
         first = next(iter(runs.values()))
