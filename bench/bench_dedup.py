@@ -264,6 +264,13 @@ def _ov(stats: dict, key: str = "duplicate_overlap") -> str:
     return "-" if v is None else f"{v:.3f}"
 
 
+# the DedupConfig fields the bench sets: (option, field), in the order the header prints them; each run's
+# subprocess gets them back as options, so a field is added here once
+CONFIG_OPTIONS = (("threshold", "threshold"), ("gate", "gate"), ("overlap", "overlap"), ("joint", "joint"),
+                  ("candidates", "candidates"), ("block", "block"), ("batch-size", "batch_size"),
+                  ("cluster", "cluster_scenes"))
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=100_000, help="scenes of the scale run (0: skip it)")
@@ -273,29 +280,23 @@ def main(argv=None) -> int:
     ap.add_argument("--reference", default=None, help="commit whose stages/dedup.py is the reference (2)")
     ap.add_argument("--ref-k", type=int, default=16, help="candidates of the reference implementation")
     ap.add_argument("--ref", type=int, default=2000, help="scenes of the all-pairs comparison (0: skip it)")
-    ap.add_argument("--gate", type=float, default=DedupConfig.gate)
-    ap.add_argument("--overlap", type=float, default=DedupConfig.overlap, help="dedup.overlap")
-    ap.add_argument("--joint", type=float, default=DedupConfig.joint, help="dedup.joint")
+    for option, field in CONFIG_OPTIONS:
+        default = getattr(DedupConfig, field)
+        ap.add_argument(f"--{option}", dest=field, type=type(default), default=default, help=f"dedup.{field}")
     ap.add_argument("--baseline-overlap", type=float, default=None,
                     help="also the scale run on the most workers with this dedup.overlap (0: off): its time and "
                          "the recall and precision of the first run's drops against it")
     ap.add_argument("--baseline-joint", type=float, default=None,
                     help="the same with this dedup.joint (0: off)")
-    ap.add_argument("--candidates", type=int, default=DedupConfig.candidates)
-    ap.add_argument("--block", type=int, default=DedupConfig.block)
-    ap.add_argument("--batch-size", type=int, default=DedupConfig.batch_size, help="dedup.batch_size")
-    ap.add_argument("--cluster", type=int, default=DedupConfig.cluster_scenes, help="dedup.cluster_scenes")
     ap.add_argument("--dup", type=float, default=0.1, help="share of planted near-copies")
     ap.add_argument("--tiles", action="store_true", help="also time the retrieval's tile products")
-    ap.add_argument("--threshold", type=float, default=DedupConfig.threshold)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)  # internal: one scale run with this many workers
     ap.add_argument("--reference-one", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--out", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    config = DedupConfig(threshold=args.threshold, gate=args.gate, overlap=args.overlap, joint=args.joint,
-                         candidates=args.candidates, block=args.block, batch_size=args.batch_size,
-                         cluster_scenes=args.cluster, device="cpu")
+    settings = {field: getattr(args, field) for _, field in CONFIG_OPTIONS}
+    config = DedupConfig(**settings, device="cpu")
     if args.one is not None:
         one_run(args.n, args.seed, args.dup, args.one, config, args.out)
         return 0
@@ -306,14 +307,12 @@ def main(argv=None) -> int:
 
     torch.set_num_threads(1)
     ok = True
-    lines = [f"dedup benchmark: threshold {args.threshold}, gate {args.gate}, overlap {args.overlap}, joint {args.joint}, "
-             f"candidates {args.candidates}, "
-             f"block {args.block}, batch_size {args.batch_size}, cluster_scenes {args.cluster}, OMP_NUM_THREADS="
-             f"{os.environ.get('OMP_NUM_THREADS', 'unset')}, {os.cpu_count()} CPUs"]
+    lines = ["dedup benchmark: " + ", ".join(f"{field} {value}" for field, value in settings.items())
+             + f", OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'unset')}, {os.cpu_count()} CPUs"]
     if args.n:
-        common = ["--n", str(args.n), "--seed", str(args.seed), "--dup", str(args.dup), "--gate", str(args.gate),
-                  "--overlap", str(args.overlap), "--joint", str(args.joint), "--candidates", str(args.candidates), "--block", str(args.block), "--batch-size", str(args.batch_size), "--cluster", str(args.cluster),
-                  "--threshold", str(args.threshold)]
+        common = ["--n", str(args.n), "--seed", str(args.seed), "--dup", str(args.dup)]
+        for option, field in CONFIG_OPTIONS:
+            common += [f"--{option}", str(settings[field])]
         runs = {int(w): _sub(common + ["--one", w]) for w in args.workers.split(",")}
         first = next(iter(runs.values()))
         _, planted = make_texts(args.n, args.seed, args.dup)
